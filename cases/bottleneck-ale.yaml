@@ -1,0 +1,22 @@
+scene: bottleneck-ale
+description: |
+  The seed's camera-vs-ALE comparison: a 3.6 um radius cell in a 4.5 um radius capillary constricted
+  to 3 um over 0.5 mm of a 1.5 mm structure, on the full-length mesh (standard ALE). The seed gives no flow for
+  this case; we use its 0.5 mm/s in an 8.5 um section [C].
+physics:
+  frame: ale
+capillary:
+  profile: bottleneck
+  radius_um: 4.5
+  throat_radius_um: 3.0
+  throat_start_um: 500
+  throat_length_um: 500
+  transition_um: 50
+  start_um: 0
+  end_um: 1500
+cells:
+  count: 1
+  radius_um: 3.6
+  mean_position_um: 30
+time:
+  end_s: 4.0

@@ -1,0 +1,19 @@
+scene: capillary-5
+description: |
+  The seed's "going along a capillary": 5 seed cell(s), 10 um apart, mean initial position -650 um,
+  in the in-vivo-like capillary (8.5 um diameter outside [0, 170 um], 6.5 and 5.5 um minima inside),
+  0.5 mm/s mean plasma velocity in the 8.5 um section, flow rate held constant.
+physics:
+  frame: camera
+capillary:
+  profile: table
+  table: invivo-8.5um.csv
+  start_um: -700
+  end_um: 300
+cells:
+  count: 5
+  shape: seed
+  spacing_um: 10
+  mean_position_um: -650
+time:
+  end_s: 2.5

@@ -1,0 +1,160 @@
+"""`foamrbc make-case`: a scene rendered into an OpenFOAM case.
+
+The case gets the resolved scene (``scene.yaml``, the single record of what was
+asked), the wedge mesh of the meridian plane (``constant/polyMesh`` with
+cellZones ``plasma``, ``membrane_k``, ``cytosol_k``), the dictionaries rendered
+from ``templates/`` and the initial fields. Scenes that need no mesh (the
+``kinetics`` scene) get only ``scene.yaml``: model only what a scene needs.
+"""
+
+from __future__ import annotations
+
+import json
+import re
+import shutil
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import layout
+from .errors import FoamrbcError
+from .scene import dump_scene
+
+TEMPLATES_DIR = Path(__file__).resolve().parent.parent / "templates"
+_PLACEHOLDER = re.compile(r"\{\{\s*(\w+)\s*\}\}")
+
+
+def render(text: str, values: dict) -> str:
+    """Replace ``{{name}}`` placeholders; a placeholder without a value is a bug, not a blank."""
+
+    def sub(m: re.Match) -> str:
+        if m.group(1) not in values:
+            raise KeyError(f"template placeholder '{m.group(1)}' has no value")
+        return str(values[m.group(1)])
+
+    return _PLACEHOLDER.sub(sub, text)
+
+
+def needs_mesh(scene: dict) -> bool:
+    return bool(scene["physics"]["flow"] or scene["physics"]["species"])
+
+
+def application(scene: dict) -> str:
+    """The OpenFOAM solver of the case: plasma-only flow is stock simpleFoam, cells need rbcFoam."""
+    return "rbcFoam" if scene["cells"]["count"] > 0 else "simpleFoam"
+
+
+def poiseuille_face_velocity(r_inner: np.ndarray, r_outer: np.ndarray, radius: float, flow_rate: float):
+    """Axial velocity averaged over annular faces r_inner..r_outer of u = 2U(1 - r^2/R^2).
+
+    The area-weighted mean of r^2 over an annulus is (r1^2 + r2^2)/2, so the face
+    flux sum equals Q exactly on any radial partition of the section.
+    """
+    mean_velocity = flow_rate / (np.pi * radius**2)
+    mean_r2 = 0.5 * (r_inner**2 + r_outer**2)
+    return 2.0 * mean_velocity * (1.0 - mean_r2 / radius**2)
+
+
+def _outlet_velocity_entry(polymesh_dir: Path, radius: float, flow_rate: float) -> str:
+    from .mesh.measure import read_polymesh
+
+    mesh = read_polymesh(polymesh_dir)
+    faces = mesh.patch_faces("outlet")
+    r_in, r_out = [], []
+    for face in faces:
+        pts = mesh.points[face]
+        r = np.hypot(pts[:, 1], pts[:, 2])
+        r_in.append(r.min())
+        r_out.append(r.max())
+    u = poiseuille_face_velocity(np.array(r_in), np.array(r_out), radius, flow_rate)
+    body = "\n".join(f"({ux:.15g} 0 0)" for ux in u)
+    return f"nonuniform List<vector>\n{len(u)}\n(\n{body}\n)"
+
+
+def _template_values(scene: dict, polymesh_dir: Path) -> dict:
+    rho = scene["fluid"]["density_kg_m3"]
+    mu_plasma = scene["fluid"]["plasma_viscosity_Pa_s"]
+    t = scene["time"]
+    app = application(scene)
+    steady = app == "simpleFoam"
+    profile = layout.capillary_profile(scene)
+    win = layout.window(scene)
+    q = layout.flow_rate(scene)
+    n = scene["cells"]["count"]
+    return {
+        "scene": scene["scene"],
+        "application": app,
+        # a steady Stokes solve iterates to convergence; rbcFoam steps in time
+        "end_time": 5000 if steady else t["end_s"],
+        "delta_t": 1 if steady else t["dt_s"],
+        "write_control": "timeStep" if steady else "adjustableRunTime",
+        "write_interval": 5000 if steady else t["write_interval_s"],
+        "ddt_scheme": "steadyState" if steady else "Euler",
+        "div_phi_U": "bounded Gauss linear" if scene["physics"]["inertia"] or steady else "Gauss linear",
+        "density": rho,
+        "nu_plasma": mu_plasma / rho,
+        "mu_plasma": mu_plasma,
+        "mu_cytosol": scene["fluid"]["cytosol_viscosity_Pa_s"],
+        "mu_membrane": scene["fluid"]["cytosol_viscosity_Pa_s"],
+        "law": scene["membrane"]["law"],
+        "G0": scene["membrane"]["shear_modulus_Pa"],
+        "C": scene["membrane"]["yeoh_C_Pa"] if scene["membrane"]["law"] == "yeoh" else 0,
+        "n_cells": n,
+        "last_cell": max(n - 1, 0),
+        "flow_rate": f"{q:.10g}",
+        "outlet_velocity": _outlet_velocity_entry(polymesh_dir, float(profile.radius(win.x_max)), q),
+    }
+
+
+def make_case(scene: dict, case_dir: Path | str, *, force: bool = False, progress=print) -> dict:
+    """Write the case for a resolved scene; return a summary (cell counts per zone, timings)."""
+    case_dir = Path(case_dir)
+    if case_dir.exists() and any(case_dir.iterdir()):
+        if not force:
+            raise FoamrbcError(f"{case_dir} exists and is not empty; choose another -o or pass --force")
+        shutil.rmtree(case_dir)
+    case_dir.mkdir(parents=True, exist_ok=True)
+    started = time.time()
+    summary: dict = {"scene": scene["scene"], "case": str(case_dir)}
+    (case_dir / "scene.yaml").write_text(dump_scene(scene))
+    if not needs_mesh(scene):
+        summary["mesh"] = None
+        (case_dir / "case-summary.json").write_text(json.dumps(summary, indent=2))
+        return summary
+
+    from .mesh.meridian import mesh_meridian
+    from .mesh.polymesh import write_wedge_polymesh
+
+    mesh_cfg = scene["mesh"]
+    win = layout.window(scene)
+    shape = layout.cell_shape(scene) if scene["cells"]["count"] else None
+    cells = [(shape, xc) for xc in layout.cell_centres(scene)] if shape else []
+    progress(f"meshing {win.length * 1e6:.1f} um of capillary with {len(cells)} cell(s) ...")
+    meridian = mesh_meridian(
+        layout.capillary_profile(scene), cells, win.x_min, win.x_max,
+        size=mesh_cfg["size_um"] * layout.UM,
+        membrane_layers=mesh_cfg["membrane_layers"],
+        gap_cells=mesh_cfg["gap_cells"],
+    )
+    t_mesh = time.time()
+    polymesh_dir = case_dir / "constant" / "polyMesh"
+    zones = write_wedge_polymesh(meridian, polymesh_dir, wedge_angle_deg=mesh_cfg["wedge_angle_deg"])
+    t_write = time.time()
+
+    values = _template_values(scene, polymesh_dir)
+    for template in sorted(TEMPLATES_DIR.rglob("*")):
+        if template.is_file():
+            target = case_dir / template.relative_to(TEMPLATES_DIR)
+            target.parent.mkdir(parents=True, exist_ok=True)
+            target.write_text(render(template.read_text(), values))
+    summary.update(
+        application=values["application"],
+        window_um=[win.x_min * 1e6, win.x_max * 1e6],
+        mesh=zones,
+        flow_rate_m3_s=layout.flow_rate(scene),
+        seconds={"mesh": round(t_mesh - started, 2), "write": round(t_write - t_mesh, 2),
+                 "total": round(time.time() - started, 2)},
+    )
+    (case_dir / "case-summary.json").write_text(json.dumps(summary, indent=2))
+    return summary

@@ -1,0 +1,144 @@
+"""Where things are in a scene: the capillary profile, the cells, the meshed window, the flow rate.
+
+Turns a resolved scene (micrometres, as the user wrote it) into geometric
+objects in SI metres, and checks that the geometry makes sense before anything
+is meshed.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import SceneError
+from .geometry.capillary import BottleneckProfile, ConstantProfile, TabulatedProfile
+from .geometry.cells import RBCShape, rbc_shape
+
+UM = 1e-6
+GEOMETRY_DATA = Path(__file__).resolve().parent / "geometry" / "data"
+#: smallest plasma cell across the cell-wall gap [m]: with `gap_cells` of them the
+#: narrowest initial gap must be at least gap_cells x this (a mesh-resolution limit, [C])
+MIN_GAP_CELL = 0.1 * UM
+
+
+def capillary_profile(scene: dict):
+    cap = scene["capillary"]
+    kind = cap["profile"]
+    if kind == "constant":
+        return ConstantProfile(cap["radius_um"] * UM)
+    if kind == "bottleneck":
+        return BottleneckProfile(
+            radius=cap["radius_um"] * UM,
+            throat_radius=cap["throat_radius_um"] * UM,
+            throat_start=cap["throat_start_um"] * UM,
+            throat_length=cap["throat_length_um"] * UM,
+            transition=cap["transition_um"] * UM,
+        )
+    table = Path(cap["table"])
+    candidates = [table] if table.is_absolute() else []
+    if scene.get("_base_dir"):
+        candidates.append(Path(scene["_base_dir"]) / table)
+    candidates.append(GEOMETRY_DATA / table)
+    for path in candidates:
+        if path.is_file():
+            try:
+                return TabulatedProfile.from_csv(path)
+            except ValueError as exc:
+                raise SceneError("capillary.table", str(path), f"a valid profile table ({exc})") from None
+    raise SceneError("capillary.table", cap["table"],
+                     "a CSV next to the scene or one of: " + ", ".join(p.name for p in GEOMETRY_DATA.glob("*.csv")))
+
+
+def cell_shape(scene: dict) -> RBCShape:
+    cells, mem = scene["cells"], scene["membrane"]
+    radius = cells["radius_um"] * UM if cells["radius_um"] else None
+    return rbc_shape(cells["shape"], radius=radius, membrane_thickness=mem["thickness_um"] * UM)
+
+
+def cell_centres(scene: dict) -> list[float]:
+    """Initial axial centres [m], symmetric about the mean position."""
+    n = scene["cells"]["count"]
+    mean = scene["cells"]["mean_position_um"] * UM
+    spacing = scene["cells"]["spacing_um"] * UM
+    return [mean + (k - (n - 1) / 2) * spacing for k in range(n)]
+
+
+def flow_rate(scene: dict) -> float:
+    """Q [m^3/s] held fixed for the whole run (seed: 0.5 mm/s mean in an 8.5 um section)."""
+    d = scene["flow"]["reference_diameter_um"] * UM
+    return math.pi * d * d / 4 * scene["flow"]["mean_velocity_m_s"]
+
+
+@dataclass(frozen=True)
+class Window:
+    """The meshed stretch of capillary [m]."""
+
+    x_min: float
+    x_max: float
+
+    @property
+    def length(self) -> float:
+        return self.x_max - self.x_min
+
+
+def window(scene: dict) -> Window:
+    """Camera: cells plus margins; standard ALE: the whole capillary."""
+    cap = scene["capillary"]
+    if scene["physics"]["frame"] == "ale" or scene["cells"]["count"] == 0:
+        return Window(cap["start_um"] * UM, cap["end_um"] * UM)
+    shape = cell_shape(scene)
+    centres = cell_centres(scene)
+    half = shape.thickness_max() / 2
+    up = (scene["mesh"]["upstream_margin_um"] or 2 * shape.diameter / UM) * UM
+    down = (scene["mesh"]["downstream_margin_um"] or 2 * shape.diameter / UM) * UM
+    return Window(centres[0] - half - up, centres[-1] + half + down)
+
+
+def check_geometry(scene: dict) -> None:
+    """Reject geometry that cannot be meshed or makes no physical sense."""
+    cap = scene["capillary"]
+    if cap["end_um"] <= cap["start_um"]:
+        raise SceneError("capillary.end_um", cap["end_um"], f"> capillary.start_um ({cap['start_um']})")
+    if cap["profile"] == "bottleneck" and cap["throat_radius_um"] >= cap["radius_um"]:
+        raise SceneError("capillary.throat_radius_um", cap["throat_radius_um"],
+                         f"< capillary.radius_um ({cap['radius_um']}) for a constriction")
+    profile = capillary_profile(scene)
+    win = window(scene)
+    lo, hi = min(win.x_min, cap["start_um"] * UM), max(win.x_max, cap["end_um"] * UM)
+    xs = np.linspace(lo, hi, 4001)
+    radius = np.asarray(profile.radius(xs))
+    if not np.all(np.isfinite(radius)) or radius.min() <= 0:
+        bad = xs[np.argmin(np.where(np.isfinite(radius), radius, -np.inf))]
+        raise SceneError(f"capillary.{'table' if cap['profile'] == 'table' else 'radius_um'}",
+                         f"R = {radius.min() / UM:.3g} um at x = {bad / UM:.1f} um", "R(x) > 0 everywhere")
+    n = scene["cells"]["count"]
+    if n == 0:
+        return
+    shape = cell_shape(scene)
+    thickness = shape.thickness_max()
+    if n > 1 and scene["cells"]["spacing_um"] * UM <= thickness:
+        raise SceneError("cells.spacing_um", scene["cells"]["spacing_um"],
+                         f"> the cell thickness {thickness / UM:.3g} um (centroid-to-centroid; cells would overlap)")
+    min_gap = scene["mesh"]["gap_cells"] * MIN_GAP_CELL
+    for k, xc in enumerate(cell_centres(scene)):
+        x = np.linspace(xc - thickness / 2, xc + thickness / 2, 101)
+        local = float(np.min(profile.radius(x)))
+        if shape.diameter / 2 + min_gap > local:
+            raise SceneError(
+                "cells.radius_um" if scene["cells"]["radius_um"] else "cells.mean_position_um",
+                scene["cells"]["radius_um"] or scene["cells"]["mean_position_um"],
+                f"a cell that fits the capillary at its start: cell {k} (radius {shape.diameter / 2 / UM:.3g} um "
+                f"at x = {xc / UM:.1f} um) meets a capillary radius of {local / UM:.3g} um; it needs "
+                f"{min_gap / UM:.2g} um of gap for {scene['mesh']['gap_cells']} cells",
+            )
+        if xc - thickness / 2 < cap["start_um"] * UM or xc + thickness / 2 > cap["end_um"] * UM:
+            raise SceneError("cells.mean_position_um", scene["cells"]["mean_position_um"],
+                             f"cells inside capillary.start_um..end_um ({cap['start_um']}..{cap['end_um']})")
+    if scene["physics"]["frame"] == "camera":
+        if win.x_min < cap["start_um"] * UM:
+            raise SceneError("cells.mean_position_um", scene["cells"]["mean_position_um"],
+                             f"a camera window (from {win.x_min / UM:.1f} um) inside capillary.start_um "
+                             f"({cap['start_um']}); move the cells downstream or shorten mesh.upstream_margin_um")

@@ -1,0 +1,152 @@
+"""`foamrbc run CASE`: the run loop.
+
+What runs depends on the scene, and only what the scene needs runs:
+
+* a ``kinetics`` scene (no flow, no species): the hemoglobin kinetics engines;
+* an empty capillary (no cells): stock ``simpleFoam`` as a steady Stokes solve,
+  then the plasma-only resistance Δp/Q against Poiseuille's 8μL/(πR⁴);
+* cells: ``rbcFoam`` (not part of this version yet: the run says so and stops).
+
+A case that finished is not re-run unless ``--restart`` is given; an
+interrupted steady solve continues from its latest written iteration.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import shutil
+import sys
+from pathlib import Path
+
+from tqdm import tqdm
+
+from . import layout
+from .case import application, needs_mesh
+from .errors import FoamrbcError, MissingPhysicsError
+from .scene import load_scene
+
+FINISHED = "finished"
+
+
+def _state_dir(case: Path) -> Path:
+    d = case / ".foamrbc"
+    d.mkdir(exist_ok=True)
+    return d
+
+
+def _time_dirs(case: Path) -> list[Path]:
+    out = []
+    for p in case.iterdir():
+        try:
+            float(p.name)
+        except ValueError:
+            continue
+        if p.is_dir():
+            out.append(p)
+    return sorted(out, key=lambda p: float(p.name))
+
+
+def _discard_results(case: Path) -> None:
+    for d in _time_dirs(case):
+        if float(d.name) != 0:
+            shutil.rmtree(d)
+    for name in ("postProcessing", ".foamrbc", "results.h5", "report"):
+        path = case / name
+        if path.is_dir():
+            shutil.rmtree(path)
+        elif path.exists():
+            path.unlink()
+
+
+def read_surface_field_value(case: Path, function: str) -> list[tuple[float, float]]:
+    """(time, value) rows of a surfaceFieldValue function object, across restarts."""
+    rows: dict[float, float] = {}
+    for dat in sorted((case / "postProcessing" / function).glob("*/surfaceFieldValue.dat"),
+                      key=lambda p: float(p.parent.name)):
+        for line in dat.read_text().splitlines():
+            if line.startswith("#") or not line.strip():
+                continue
+            t, v = line.split()[:2]
+            rows[float(t)] = float(v)
+    return sorted(rows.items())
+
+
+def plasma_resistance(case: Path, scene: dict) -> dict:
+    """Δp/Q of the solved window and the plasma-only Poiseuille value for a constant radius."""
+    p_in = read_surface_field_value(case, "inletPressure")
+    p_out = read_surface_field_value(case, "outletPressure")
+    if not p_in or not p_out:
+        raise FoamrbcError(f"no pressure records in {case / 'postProcessing'}; did the solver run?")
+    rho = scene["fluid"]["density_kg_m3"]
+    dp = (p_in[-1][1] - p_out[-1][1]) * rho  # kinematic -> Pa
+    q = layout.flow_rate(scene)
+    out = {"delta_p_Pa": dp, "flow_rate_m3_s": q, "resistance_Pa_s_m3": dp / q}
+    if scene["capillary"]["profile"] == "constant":
+        r = scene["capillary"]["radius_um"] * layout.UM
+        win = layout.window(scene)
+        mu = scene["fluid"]["plasma_viscosity_Pa_s"]
+        out["poiseuille_resistance_Pa_s_m3"] = 8 * mu * win.length / (math.pi * r**4)
+    return out
+
+
+def _run_simple_foam(case: Path, scene: dict) -> None:
+    from .foam import run_program
+
+    bar = tqdm(desc="simpleFoam (steady Stokes)", unit=" it", file=sys.stderr, dynamic_ncols=True)
+    residual = re.compile(r"Solving for Ux, Initial residual = ([0-9.eE+-]+)")
+
+    def on_line(line: str) -> None:
+        if line.startswith("Time = "):
+            bar.update(1)
+        m = residual.search(line)
+        if m:
+            bar.set_postfix_str(f"Ux residual {float(m.group(1)):.2e}")
+
+    n_before = len(list((case).glob("log.simpleFoam*")))
+    try:
+        run_program("simpleFoam", case, log_name=f"log.simpleFoam{'.' + str(n_before) if n_before else ''}",
+                    on_line=on_line)
+    finally:
+        bar.close()
+
+
+def run_case(case: Path, restart: bool = False) -> None:
+    if not (case / "scene.yaml").is_file():
+        raise FoamrbcError(f"{case} is not a foamrbc case (no scene.yaml); make one with `foamrbc make-case`")
+    scene = load_scene(case / "scene.yaml")
+    if restart:
+        _discard_results(case)
+    marker = _state_dir(case) / FINISHED
+    if marker.exists():
+        print(f"{case}: already finished ({marker.read_text().strip()}); use --restart to run it again")
+        return
+
+    if not needs_mesh(scene):
+        if "kinetics" not in scene:
+            raise FoamrbcError("scene has no flow, no species and no kinetics section: nothing to run")
+        from .chemistry.kinetics_scene import run_kinetics_case
+
+        summary = run_kinetics_case(case, scene["kinetics"])
+        marker.write_text("kinetics\n")
+        print(f"{case}: kinetics done: " + ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}"
+                                                        for k, v in summary.items() if not isinstance(v, dict)))
+        return
+
+    app = application(scene)
+    if app == "rbcFoam":
+        raise MissingPhysicsError(
+            f"scene '{scene['scene']}' has {scene['cells']['count']} red cell(s) and needs rbcFoam, the "
+            "deformable-cell solver, which this version of foamrbc does not have yet. The case's mesh is "
+            "ready: inspect it with `checkMesh` or `foamrbcMeshQuality`."
+        )
+    if scene["physics"]["species"]:
+        raise MissingPhysicsError("oxygen transport (physics.species) is not implemented yet")
+    _run_simple_foam(case, scene)
+    res = plasma_resistance(case, scene)
+    line = f"{case}: Δp = {res['delta_p_Pa']:.6g} Pa, Δp/Q = {res['resistance_Pa_s_m3']:.6g} Pa·s/m³"
+    if "poiseuille_resistance_Pa_s_m3" in res:
+        line += f" (Poiseuille 8μL/(πR⁴): {res['poiseuille_resistance_Pa_s_m3']:.6g}, ratio " \
+                f"{res['resistance_Pa_s_m3'] / res['poiseuille_resistance_Pa_s_m3']:.5f})"
+    marker.write_text("simpleFoam\n")
+    print(line)

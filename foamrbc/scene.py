@@ -1,0 +1,243 @@
+"""Scenes: what a researcher writes to describe a simulation, with the seed's defaults.
+
+A scene is a small YAML file in sections (``capillary``, ``cells``,
+``membrane``, ``fluid``, ``flow``, ``mesh``, ``time``, ``quality``,
+``oxygen``, ``kinetics``). Every key has a default taken from the seed paper
+or from ``shared/reference/parameters.md`` (source next to the value below);
+lengths are in micrometres in the file (``*_um``) because that is how the
+paper speaks, and SI everywhere else in the code.
+
+:func:`load_scene` resolves a built-in name or a file, fills in defaults and
+validates it before anything is meshed: an unknown key, a wrong type, a
+non-positive viscosity or modulus, a profile with R <= 0, a cell that does not
+fit the capillary at its start or cells that overlap each raise
+:class:`~foamrbc.errors.SceneError` naming the key, the value and what is
+allowed.
+"""
+
+from __future__ import annotations
+
+import copy
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+import yaml
+
+from .errors import SceneError
+
+UM = 1e-6
+CASES_DIR = Path(__file__).resolve().parent.parent / "cases"
+
+
+@dataclass(frozen=True)
+class Key:
+    """One scene key: its default, its type and the values allowed."""
+
+    default: Any
+    kind: type | tuple[type, ...]
+    doc: str
+    choices: tuple | None = None
+    check: Callable[[Any], bool] | None = None
+    allowed: str = ""  # human-readable range for the message
+    optional: bool = False  # None is accepted (meaning "derive it")
+
+
+def _positive(doc: str, default: Any, **kw) -> Key:
+    return Key(default, (int, float), doc, check=lambda v: v > 0, allowed="a number > 0", **kw)
+
+
+def _nonnegative(doc: str, default: Any) -> Key:
+    return Key(default, (int, float), doc, check=lambda v: v >= 0, allowed="a number >= 0")
+
+
+SCHEMA: dict[str, dict[str, Key]] = {
+    "physics": {
+        "flow": Key(True, bool, "solve the plasma/membrane/cytosol flow (rbcFoam)"),
+        "frame": Key("camera", str, "camera: the mesh travels with the cells; ale: the seed's standard ALE "
+                     "on the full-length capillary", choices=("camera", "ale")),
+        "species": Key(False, bool, "transport O2 and hemoglobin (oxygen scenes)"),
+        "chemistry": Key("kinetic", str, "hemoglobin chemistry: full kinetics or local equilibrium",
+                         choices=("kinetic", "equilibrium")),
+        "inertia": Key(False, bool, "keep the convective term (Re ~ 0.005: off by default)"),
+    },
+    "capillary": {
+        "profile": Key("constant", str, "radius profile R(x)", choices=("constant", "bottleneck", "table")),
+        "radius_um": _positive("radius away from any constriction [um]; seed: 8.5 um diameter", 4.25),
+        "throat_radius_um": _positive("bottleneck: radius in the constriction [um]", 3.0),
+        "throat_start_um": Key(500.0, (int, float), "bottleneck: start of the constriction (half height) [um]"),
+        "throat_length_um": _positive("bottleneck: length of the constriction (at half height) [um]", 500.0),
+        "transition_um": _positive("bottleneck: width of each smooth transition [um]", 50.0),
+        "table": Key("invivo-8.5um.csv", str, "table: CSV with columns x_um,radius_um (a file next to the "
+                     "scene, or a built-in name from foamrbc/geometry/data)"),
+        "start_um": Key(-700.0, (int, float), "start of the simulated capillary [um] (full-length mesh)"),
+        "end_um": Key(300.0, (int, float), "end of the simulated capillary [um]: runs stop when the cells "
+                      "reach it"),
+    },
+    "cells": {
+        "count": Key(1, int, "number of red cells", check=lambda v: 0 <= v <= 20, allowed="0..20"),
+        "shape": Key("seed", str, "seed (Weibel 1984) or evans-fung (Evans & Fung 1972)",
+                     choices=("seed", "evans-fung")),
+        "radius_um": _positive("cell radius [um]; default: the shape's own (seed 3.67 um)", None, optional=True),
+        "spacing_um": _positive("centroid-to-centroid distance between neighbouring cells [um] (seed: 10)", 10.0),
+        "mean_position_um": Key(-650.0, (int, float), "initial mean axial position of the cells [um] "
+                                "(seed: -650)"),
+    },
+    "membrane": {
+        "law": Key("yeoh", str, "hyperelastic law of the 200 nm membrane solid", choices=("yeoh", "neoHookean")),
+        "shear_modulus_Pa": _positive("G0 = mu0/h0 (seed: mu0 = 11.3 uN/m, h0 = 200 nm)", 56.5),
+        "yeoh_C_Pa": _nonnegative("Yeoh C (seed: G0/30, after Mills et al. 2004)", 1.883),
+        "thickness_um": _positive("membrane thickness h0 [um] (seed: 0.2)", 0.2),
+    },
+    "fluid": {
+        "plasma_viscosity_Pa_s": _positive("plasma viscosity (seed: 2 x water)", 2.0e-3),
+        "cytosol_viscosity_Pa_s": _positive("cytosol viscosity (seed: 8 x water)", 8.0e-3),
+        "density_kg_m3": _positive("density of plasma and cytosol (seed: water)", 1000.0),
+    },
+    "flow": {
+        "mean_velocity_m_s": _positive("mean plasma velocity in the reference section (seed: 0.5 mm/s)", 5.0e-4),
+        "reference_diameter_um": _positive("diameter of the reference section (seed: 8.5 um); "
+                                           "Q = pi d^2/4 U is held whatever the local radius", 8.5),
+    },
+    "mesh": {
+        "size_um": _positive("cell size away from the red cells [um]", 0.5),
+        "membrane_layers": Key(3, int, "cells across the membrane thickness", check=lambda v: v >= 3,
+                               allowed="an integer >= 3"),
+        "gap_cells": Key(3, int, "cells across the narrowest cell-wall gap", check=lambda v: v >= 3,
+                         allowed="an integer >= 3"),
+        "upstream_margin_um": _positive("camera window upstream of the cells [um]; default: 2 cell diameters",
+                                        None, optional=True),
+        "downstream_margin_um": _positive("camera window downstream of the cells [um]; default: 2 cell "
+                                          "diameters", None, optional=True),
+        "wedge_angle_deg": Key(5.0, (int, float), "wedge angle of the axisymmetric mesh [deg]",
+                               check=lambda v: 0 < v <= 10, allowed="0 < angle <= 10"),
+    },
+    "time": {
+        "end_s": _positive("simulated time at which the run stops [s]", 2.0),
+        "dt_s": _positive("initial time step [s]", 1.0e-3),
+        "max_dt_s": _positive("largest time step of the adaptive stepping [s]", 5.0e-3),
+        "write_interval_s": _positive("interval between written fields [s]", 0.05),
+        "adaptive": Key(True, bool, "grow the step when outer iterations are few, cut and retry on failure"),
+    },
+    "quality": {
+        "max_non_orthogonality_deg": Key(70.0, (int, float), "remesh above this non-orthogonality [deg]",
+                                         check=lambda v: 0 < v < 90, allowed="0 < value < 90"),
+        "max_skewness": _positive("remesh above this skewness", 4.0),
+    },
+    "oxygen": {
+        "initial_PO2_mmHg": Key(40.0, (int, float), "initial PO2 everywhere, Hb at equilibrium (seed: 40)",
+                                check=lambda v: 0 <= v <= 760, allowed="0..760 mmHg"),
+        "alveolar_PO2_mmHg": Key(100.0, (int, float), "alveolar PO2 P_A (Guyton: 104)",
+                                 check=lambda v: 0 <= v <= 760, allowed="0..760 mmHg"),
+        "permeable_start_um": Key(500.0, (int, float), "start of the permeable stretch of wall [um]"),
+        "permeable_end_um": Key(1500.0, (int, float), "end of the permeable stretch of wall [um]"),
+        "D_plasma_m2_s": _positive("O2 diffusivity in plasma D1 (seed)", 2.4e-9),
+        "D_cytosol_m2_s": _positive("O2 diffusivity in membrane and cytosol D2 (seed)", 1.0e-9),
+        "D_hemoglobin_m2_s": _positive("Hb diffusivity in cytosol D3 (measured 5-6e-12 at 37 C)", 5.5e-12),
+        "solubility_mol_m3_mmHg": _positive("O2 solubility beta in plasma", 1.34e-3),
+        "barrier_thickness_um": _positive("alveolar-capillary barrier tau_ac (Weibel; harmonic mean)", 0.6),
+        "hemoglobin_tetramer_mM": _positive("Hb tetramer concentration in cytosol (MCHC 33.5 g/dL)", 5.2),
+    },
+}
+
+TOP_LEVEL = {"scene": str, "description": str}
+#: sections validated by their own module (filled in lazily to avoid import cycles)
+DELEGATED = ("kinetics",)
+
+
+def builtin_scenes() -> list[str]:
+    return sorted(p.stem for p in CASES_DIR.glob("*.yaml"))
+
+
+def _type_name(kind) -> str:
+    kinds = kind if isinstance(kind, tuple) else (kind,)
+    names = {"int": "an integer", "float": "a number", "bool": "true/false", "str": "a string"}
+    return " or ".join(dict.fromkeys(names.get(k.__name__, k.__name__) for k in kinds))
+
+
+def _check_key(path: str, spec: Key, value: Any) -> Any:
+    if value is None and spec.optional:
+        return None
+    kinds = spec.kind if isinstance(spec.kind, tuple) else (spec.kind,)
+    # bool is an int in Python: a 'true' where a number belongs is an error, not 1
+    if isinstance(value, bool) and bool not in kinds:
+        raise SceneError(path, value, _type_name(spec.kind))
+    if not isinstance(value, kinds):
+        raise SceneError(path, value, _type_name(spec.kind))
+    if spec.choices and value not in spec.choices:
+        raise SceneError(path, value, "one of " + ", ".join(map(str, spec.choices)))
+    if isinstance(value, float) and not math.isfinite(value):
+        raise SceneError(path, value, "a finite number")
+    if spec.check and not spec.check(value):
+        raise SceneError(path, value, spec.allowed)
+    return float(value) if float in kinds and not isinstance(value, bool) else value
+
+
+def defaults() -> dict:
+    return {sec: {k: copy.deepcopy(spec.default) for k, spec in keys.items()} for sec, keys in SCHEMA.items()}
+
+
+def resolve(raw: dict, base_dir: Path | None = None) -> dict:
+    """Fill defaults, check every key, then check the geometry (cells fit, no overlap, R > 0)."""
+    if not isinstance(raw, dict):
+        raise SceneError("<scene>", type(raw).__name__, "a mapping of sections (capillary:, cells:, ...)")
+    scene = defaults()
+    scene["scene"] = "unnamed"
+    scene["description"] = ""
+    for section, content in raw.items():
+        if section in TOP_LEVEL:
+            if not isinstance(content, TOP_LEVEL[section]):
+                raise SceneError(section, content, _type_name(TOP_LEVEL[section]))
+            scene[section] = content
+            continue
+        if section in DELEGATED:
+            scene[section] = content if content is not None else {}
+            continue
+        if section not in SCHEMA:
+            allowed = sorted([*TOP_LEVEL, *SCHEMA, *DELEGATED])
+            raise SceneError(section, content, "a section among " + ", ".join(allowed))
+        if content is None:
+            continue
+        if not isinstance(content, dict):
+            raise SceneError(section, content, f"a mapping of {section} keys")
+        for key, value in content.items():
+            path = f"{section}.{key}"
+            if key not in SCHEMA[section]:
+                raise SceneError(path, value, f"a key of '{section}': " + ", ".join(SCHEMA[section]))
+            scene[section][key] = _check_key(path, SCHEMA[section][key], value)
+    scene["_base_dir"] = str(base_dir) if base_dir else None
+    if "kinetics" in scene:
+        from .chemistry.kinetics_scene import validate_kinetics_settings
+
+        scene["kinetics"] = validate_kinetics_settings(scene["kinetics"])
+    if scene["physics"]["flow"] or scene["physics"]["species"]:
+        from .layout import check_geometry
+
+        check_geometry(scene)
+    return scene
+
+
+def load_scene(name_or_path: str | Path) -> dict:
+    """A resolved scene from a built-in name (``cases/NAME.yaml``) or a YAML file."""
+    path = Path(name_or_path)
+    if not path.is_file():
+        builtin = CASES_DIR / f"{name_or_path}.yaml"
+        if not builtin.is_file():
+            raise SceneError("<scene>", str(name_or_path),
+                             "a YAML file or a built-in scene: " + ", ".join(builtin_scenes()))
+        path = builtin
+    try:
+        raw = yaml.safe_load(path.read_text()) or {}
+    except yaml.YAMLError as exc:
+        raise SceneError("<file>", str(path), f"valid YAML ({exc})") from None
+    scene = resolve(raw, base_dir=path.parent)
+    if scene["scene"] == "unnamed":
+        scene["scene"] = path.stem
+    return scene
+
+
+def dump_scene(scene: dict) -> str:
+    """The resolved scene as YAML (what make-case copies into the case)."""
+    clean = {k: v for k, v in scene.items() if not k.startswith("_")}
+    return yaml.safe_dump(clean, sort_keys=False)
