@@ -1,0 +1,79 @@
+"""Scene validation: every bad input exits with code 2 and names the key, the value and what is allowed."""
+
+from __future__ import annotations
+
+import textwrap
+
+import pytest
+
+from foamrbc.cli import main
+from foamrbc.scene import builtin_scenes, load_scene
+
+
+def write_scene(tmp_path, text: str):
+    path = tmp_path / "scene.yaml"
+    path.write_text(textwrap.dedent(text))
+    return path
+
+
+def make_case_error(tmp_path, capsys, text: str) -> str:
+    path = write_scene(tmp_path, text)
+    out = tmp_path / "case"
+    code = main(["make-case", str(path), "-o", str(out)])
+    err = capsys.readouterr().err
+    assert code == 2, err
+    assert not out.exists() or not any(out.iterdir()), "nothing may be written for an invalid scene"
+    return err
+
+
+@pytest.mark.parametrize(
+    "text, key, value, allowed",
+    [
+        ("cells:\n  colour: red\n", "cells.colour", "red", "a key of 'cells'"),
+        ("cels:\n  count: 1\n", "cels", "count", "a section among"),
+        ("cells:\n  count: three\n", "cells.count", "three", "an integer"),
+        ("fluid:\n  plasma_viscosity_Pa_s: true\n", "fluid.plasma_viscosity_Pa_s", "True", "a number"),
+        ("fluid:\n  cytosol_viscosity_Pa_s: -8.0e-3\n", "fluid.cytosol_viscosity_Pa_s", "-0.008", "> 0"),
+        ("membrane:\n  shear_modulus_Pa: 0\n", "membrane.shear_modulus_Pa", "0", "> 0"),
+        ("membrane:\n  law: rubber\n", "membrane.law", "rubber", "one of yeoh, neoHookean"),
+        ("capillary:\n  profile: bottleneck\n  throat_radius_um: -1\n", "capillary.throat_radius_um", "-1", "> 0"),
+        ("mesh:\n  membrane_layers: 2\n", "mesh.membrane_layers", "2", ">= 3"),
+        # a seed cell (radius 3.67 um) in a 3 um radius capillary does not fit at its start
+        ("capillary:\n  radius_um: 3.0\n", "cells.mean_position_um", "-650", "fits the capillary"),
+        # three cells 1.5 um apart overlap (a seed cell is 2.4 um thick)
+        ("cells:\n  count: 3\n  spacing_um: 1.5\n", "cells.spacing_um", "1.5", "overlap"),
+        ("capillary:\n  start_um: 0\n  end_um: -10\n", "capillary.end_um", "-10", "> capillary.start_um"),
+    ],
+)
+def test_bad_scene_names_key_value_and_range(tmp_path, capsys, text, key, value, allowed):
+    err = make_case_error(tmp_path, capsys, text)
+    assert f"'{key}'" in err
+    assert value in err
+    assert allowed in err
+
+
+def test_profile_table_with_nonpositive_radius_is_rejected(tmp_path, capsys):
+    (tmp_path / "bad.csv").write_text("x_um,radius_um\n-100,4.25\n0,4.0\n50,0.0\n100,4.25\n")
+    err = make_case_error(tmp_path, capsys, "capillary:\n  profile: table\n  table: bad.csv\n")
+    assert "'capillary.table'" in err and "bad.csv" in err
+
+
+def test_unknown_builtin_scene_lists_the_known_ones(capsys, tmp_path):
+    assert main(["make-case", "no-such-scene", "-o", str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err
+    assert "no-such-scene" in err and "capillary-1" in err
+
+
+@pytest.mark.parametrize("name", builtin_scenes())
+def test_builtin_scenes_are_valid(name):
+    scene = load_scene(name)
+    assert scene["scene"] == name
+
+
+def test_defaults_are_the_seed_values():
+    scene = load_scene("capillary-1")
+    assert scene["membrane"]["shear_modulus_Pa"] == 56.5  # 11.3 uN/m over 200 nm
+    assert scene["membrane"]["yeoh_C_Pa"] == pytest.approx(56.5 / 30, rel=1e-3)
+    assert scene["fluid"]["plasma_viscosity_Pa_s"] == 2.0e-3
+    assert scene["fluid"]["cytosol_viscosity_Pa_s"] == 8.0e-3
+    assert scene["cells"]["mean_position_um"] == -650
