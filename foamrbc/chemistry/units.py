@@ -29,10 +29,6 @@ _TO_SI: dict[str, tuple[float, str]] = {
 }
 
 
-def known_units() -> tuple[str, ...]:
-    return tuple(_TO_SI)
-
-
 def to_si(value: float, units: str) -> tuple[float, str]:
     """Return (value in SI, SI unit label); KeyError names the unknown unit."""
     try:

@@ -9,6 +9,7 @@ branches back and forth never rebuilds, and a second set-up does nothing slow.
 
 from __future__ import annotations
 
+import fcntl
 import hashlib
 import json
 import os
@@ -76,6 +77,29 @@ def _targets(src_root: Path) -> list[Path]:
     return sorted(dirs, key=lambda d: (not is_library(d), str(d)))
 
 
+LATEST = "latest"
+
+
+def _seed_from_previous_build(src_copy: Path) -> None:
+    """Start from the last build's tree, objects included: wmake then recompiles only what changed."""
+    latest = cache_dir() / "build" / LATEST
+    if latest.is_symlink() and (latest.resolve() / "src").is_dir():
+        shutil.copytree(latest.resolve() / "src", src_copy, symlinks=True, copy_function=shutil.copy2)
+
+
+def _sync_sources(source: Path, target: Path) -> None:
+    """Make target's sources equal source's; unchanged files keep their old mtime (and objects)."""
+    wanted = {p.relative_to(source) for p in _source_files(source)}
+    for rel in wanted:
+        dst = target / rel
+        if not dst.is_file() or dst.read_bytes() != (source / rel).read_bytes():
+            dst.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(source / rel, dst)
+    for path in _source_files(target):
+        if path.relative_to(target) not in wanted:
+            path.unlink()
+
+
 def build_status(installation: OpenFOAMInstallation | None = None) -> dict:
     """What `foamrbc doctor` reports: hash, whether it is built, where, and which programs."""
     inst = installation or find_installation()
@@ -88,7 +112,19 @@ def build_status(installation: OpenFOAMInstallation | None = None) -> dict:
 
 
 def build(force: bool = False, progress=print, installation: OpenFOAMInstallation | None = None) -> BuildDir:
-    """Build (if needed) and return the build directory of the current sources."""
+    """Build (if needed) and return the build directory of the current sources.
+
+    Builds are serialised by a lock in the cache: two processes asking at once
+    (parallel test workers, two terminals) get one build, not a clobbered one.
+    """
+    lock_path = cache_dir() / "build" / ".lock"
+    lock_path.parent.mkdir(parents=True, exist_ok=True)
+    with open(lock_path, "w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        return _build_locked(force, progress, installation)
+
+
+def _build_locked(force: bool, progress, installation: OpenFOAMInstallation | None) -> BuildDir:
     inst = installation or find_installation()
     if inst.kind == "debian" and inst.source_dir is None:
         from .source import ensure_source
@@ -102,7 +138,8 @@ def build(force: bool = False, progress=print, installation: OpenFOAMInstallatio
 
     shutil.rmtree(bd.root, ignore_errors=True)
     src_copy = bd.root / "src"
-    shutil.copytree(CXX_SOURCE_DIR, src_copy, ignore=shutil.ignore_patterns("lnInclude", "linux64*"))
+    _seed_from_previous_build(src_copy)
+    _sync_sources(CXX_SOURCE_DIR, src_copy)
     bd.bin.mkdir(parents=True)
     bd.lib.mkdir(parents=True)
     env = inst.build_env(bd.bin, bd.lib)
@@ -127,6 +164,9 @@ def build(force: bool = False, progress=print, installation: OpenFOAMInstallatio
         "libraries": sorted(p.name for p in bd.lib.iterdir()),
     }
     bd.record.write_text(json.dumps(record, indent=2))
+    latest = cache_dir() / "build" / LATEST
+    latest.unlink(missing_ok=True)
+    latest.symlink_to(bd.root.name)
     return bd
 
 
