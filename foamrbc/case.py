@@ -60,10 +60,11 @@ def _outlet_velocity_entry(polymesh_dir: Path, radius: float, flow_rate: float) 
     from .mesh.measure import read_polymesh
 
     mesh = read_polymesh(polymesh_dir)
-    faces = mesh.patch_faces("outlet")
+    patch = mesh.patches["outlet"]
+    offsets = np.concatenate([[0], np.cumsum(mesh.face_sizes)])
     r_in, r_out = [], []
-    for face in faces:
-        pts = mesh.points[face]
+    for face in range(patch["startFace"], patch["startFace"] + patch["nFaces"]):
+        pts = mesh.points[mesh.face_points[offsets[face]:offsets[face + 1]]]
         r = np.hypot(pts[:, 1], pts[:, 2])
         r_in.append(r.min())
         r_out.append(r.max())

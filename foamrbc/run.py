@@ -93,7 +93,8 @@ def plasma_resistance(case: Path, scene: dict) -> dict:
 def _run_simple_foam(case: Path, scene: dict) -> None:
     from .foam import run_program
 
-    bar = tqdm(desc="simpleFoam (steady Stokes)", unit=" it", file=sys.stderr, dynamic_ncols=True)
+    bar = tqdm(desc="simpleFoam (steady Stokes)", unit=" it", file=sys.stderr, dynamic_ncols=True,
+               mininterval=1.0 if sys.stderr.isatty() else 30.0)
     residual = re.compile(r"Solving for Ux, Initial residual = ([0-9.eE+-]+)")
 
     def on_line(line: str) -> None:
@@ -129,8 +130,8 @@ def run_case(case: Path, restart: bool = False) -> None:
 
         summary = run_kinetics_case(case, scene["kinetics"])
         marker.write_text("kinetics\n")
-        print(f"{case}: kinetics done: " + ", ".join(f"{k} = {v:.4g}" if isinstance(v, float) else f"{k} = {v}"
-                                                        for k, v in summary.items() if not isinstance(v, dict)))
+        print(f"{case}: P50 = {summary['p50_mmHg']:.3f} mmHg, Hill n = {summary['hill_n_at_p50']:.3f}, "
+              f"on-rate factor {summary['on_rate_factor']:.5f}; report {summary['report']}")
         return
 
     app = application(scene)
