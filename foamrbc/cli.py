@@ -41,8 +41,8 @@ def _cmd_make_case(args) -> int:
     summary = make_case(scene, args.output, force=args.force, progress=print)
     mesh = summary.get("mesh")
     if mesh:
-        zones = ", ".join(f"{k} {v}" for k, v in mesh.get("cells_per_zone", {}).items())
-        print(f"case {args.output}: {mesh.get('cells', '?')} cells ({zones}); "
+        zones = ", ".join(f"{k} {v}" for k, v in mesh["cells"].items())
+        print(f"case {args.output}: {mesh['n_cells']} cells ({zones}); "
               f"meshed in {summary['seconds']['total']:.1f} s; solver {summary['application']}")
     else:
         print(f"case {args.output}: no mesh needed for scene '{scene['scene']}'")
