@@ -105,7 +105,30 @@ def _template_values(scene: dict, polymesh_dir: Path) -> dict:
         "last_cell": max(n - 1, 0),
         "flow_rate": f"{q:.10g}",
         "outlet_velocity": _outlet_velocity_entry(polymesh_dir, float(profile.radius(win.x_max)), q),
+        # simpleFoam solves for p/rho, rbcFoam for the pressure itself
+        "p_dimensions": "[0 2 -2 0 0 0 0]" if steady else "[1 -1 -2 0 0 0 0]",
+        "p_meaning": "kinematic pressure p/rho [m^2/s^2]" if steady else "pressure [Pa]",
+        "adjust_time_step": "yes" if t["adaptive"] else "no",
+        "max_delta_t": t["max_dt_s"],
+        "min_delta_t": t["dt_s"] / 1024,
+        "n_outer": 200,
+        "outer_tolerance": 1e-6,
+        "velocity_scale": f"{_velocity_scale(scene):.6g}",
+        "max_non_orth": scene["quality"]["max_non_orthogonality_deg"],
+        "max_skewness": scene["quality"]["max_skewness"],
     }
+
+
+def _velocity_scale(scene: dict) -> float:
+    """Velocity against which the outer iterations' change is measured [m/s].
+
+    The mean plasma velocity under flow; at rest the membrane relaxation speed
+    G0 h0 / mu_plasma (tension over viscosity), so quiescent cases converge too.
+    """
+    flow = scene["flow"]["mean_velocity_m_s"]
+    mem = scene["membrane"]
+    relaxation = mem["shear_modulus_Pa"] * mem["thickness_um"] * layout.UM / scene["fluid"]["plasma_viscosity_Pa_s"]
+    return flow if flow > 0 else relaxation
 
 
 def make_case(scene: dict, case_dir: Path | str, *, force: bool = False, progress=print) -> dict:

@@ -1,0 +1,95 @@
+// Fields and models of rbcFoam: one velocity and one pressure over plasma,
+// membrane and cytosol; the elastic stress lives in the membrane cells.
+
+Info<< "Reading field p (dynamic pressure, Pa)\n" << endl;
+volScalarField p
+(
+    IOobject("p", runTime.timeName(), mesh, IOobject::MUST_READ, IOobject::AUTO_WRITE),
+    mesh
+);
+
+Info<< "Reading field U\n" << endl;
+volVectorField U
+(
+    IOobject("U", runTime.timeName(), mesh, IOobject::MUST_READ, IOobject::AUTO_WRITE),
+    mesh
+);
+
+surfaceScalarField phi
+(
+    IOobject("phi", runTime.timeName(), mesh, IOobject::READ_IF_PRESENT, IOobject::AUTO_WRITE),
+    fvc::flux(U)
+);
+
+membraneSolid solid(mesh);
+membraneMeshMotion motion(mesh, solid);
+redCellMeasures measures(mesh, solid);
+
+// Viscosity per zone: plasma, cytosol_k, membrane_k (transportProperties)
+IOdictionary transportProperties
+(
+    IOobject("transportProperties", runTime.constant(), mesh, IOobject::MUST_READ)
+);
+volScalarField mu
+(
+    IOobject("mu", runTime.timeName(), mesh),
+    mesh,
+    dimensionedScalar("mu", dimDynamicViscosity, 0),
+    "zeroGradient"
+);
+{
+    const dictionary& zoneMu = transportProperties.subDict("zones");
+    auto viscosity = [&](const word& kind)
+    {
+        const scalar value = zoneMu.subDict(kind).get<scalar>("mu");
+        if (value <= 0)
+        {
+            FatalIOErrorInFunction(zoneMu)
+                << "transportProperties: zones." << kind << ".mu = " << value
+                << " must be > 0 [Pa s]" << exit(FatalIOError);
+        }
+        return value;
+    };
+    const scalar muPlasma = viscosity("plasma");
+    const scalar muCytosol = viscosity("cytosol");
+    const scalar muMembrane = viscosity("membrane");
+    mu.primitiveFieldRef() = muPlasma;
+    for (label k = 0; k < solid.nRedCells(); ++k)
+    {
+        for (const label c : solid.cytosolCells(k)) mu[c] = muCytosol;
+        for (const label c : solid.membraneCells(k)) mu[c] = muMembrane;
+    }
+    mu.correctBoundaryConditions();
+}
+
+// Elastic extra stress and the implicit elastic viscosity eta = 2 W1 dt
+volSymmTensorField tau
+(
+    IOobject("tauElastic", runTime.timeName(), mesh, IOobject::NO_READ, IOobject::AUTO_WRITE),
+    mesh,
+    dimensionedSymmTensor("tau", dimPressure, Zero),
+    "zeroGradient"
+);
+volScalarField secantModulus
+(
+    IOobject("secantModulus", runTime.timeName(), mesh),
+    mesh,
+    dimensionedScalar("G", dimPressure, 0),
+    "zeroGradient"
+);
+
+// Elastic force as a face "flux" (N/m^3 x m^2): enters the pressure equation
+// and, reconstructed, the momentum equation, so that at rest it is balanced
+// by the pressure gradient at faces (as interFoam does for surface tension)
+surfaceScalarField phiForce
+(
+    IOobject("phiElastic", runTime.timeName(), mesh),
+    mesh,
+    dimensionedScalar("f", dimForce/dimVolume*dimArea, 0)
+);
+
+mesh.setFluxRequired(p.name());
+
+label pRefCell = 0;
+scalar pRefValue = 0;
+setRefCell(p, mesh.solutionDict().subDict("RBC"), pRefCell, pRefValue);

@@ -1,0 +1,36 @@
+// SIMPLE(C) pressure correction with the elastic force in the face flux.
+// Pressure and elastic force both enter the cell velocity through
+// fvc::reconstruct of face quantities: if snGrad(p)|Sf| equals the face force
+// on every face, the velocity is exactly zero (balanced forces).
+{
+    volScalarField rAU(1.0/UEqn.A());
+    // SIMPLEC's 1/(A - H1) is ill-conditioned for pure Stokes (A ~ H1 in the
+    // interior of a diffusion matrix), so it is optional
+    volScalarField rAtU(consistent ? volScalarField(1.0/(1.0/rAU - UEqn.H1())) : rAU);
+    surfaceScalarField rAtUf("rAtUf", fvc::interpolate(rAtU));
+
+    volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p));
+    HbyA -= (rAU - rAtU)*reconstructFlux(fvc::snGrad(p)*mesh.magSf());
+
+    surfaceScalarField phiHbyA("phiHbyA", fvc::flux(HbyA) + rAtUf*phiForce);
+
+    tmp<volScalarField> trAtU(rAtU);
+    constrainPressure(p, U, phiHbyA, trAtU());
+
+    for (label corr = 0; corr <= nNonOrthCorr; ++corr)
+    {
+        fvScalarMatrix pEqn(fvm::laplacian(rAtUf, p) == fvc::div(phiHbyA));
+        pEqn.setReference(pRefCell, pRefValue);
+        const scalar residual = pEqn.solve().initialResidual();
+        if (corr == 0) info.pressureResidual = residual;
+        if (corr == nNonOrthCorr)
+        {
+            phi = phiHbyA - pEqn.flux();
+        }
+    }
+
+    p.relax(pressureRelax);
+
+    U = HbyA + rAtU*reconstructFlux(phiForce - fvc::snGrad(p)*mesh.magSf());
+    U.correctBoundaryConditions();
+}

@@ -1,0 +1,246 @@
+/*---------------------------------------------------------------------------*\
+    rbcFoam — part of foamrbc
+
+Description
+    Deformable red blood cells in Stokes plasma flow, 2D-axisymmetric (wedge),
+    on a body-fitted mesh whose membrane cells move with the material
+    (the seed paper's standard ALE; the camera frame slots into the mesh
+    motion).
+
+    One momentum equation over plasma, membrane and cytosol,
+        div(mu (grad u + grad u^T)) - grad p + div(tau_el) = 0,  div u = 0,
+    tau_el = 2 W1(I1bar) dev(Bbar) in membrane cells from the reference
+    positions of their points (membraneSolid). Each step is backward Euler in
+    the membrane positions, x^{n+1} = x^n + dt u^{n+1}, solved by outer
+    iterations that re-evaluate tau_el at the provisional positions, with an
+    implicit elastic viscosity and SIMPLEC pressure-velocity coupling.
+
+    Steps that fail to converge are retried with half the step; steps that
+    converge quickly grow it. The run stops cleanly, after writing, when the
+    mesh quality crosses the thresholds (the run loop then remeshes) or when
+    the solution diverges; postProcessing/rbcFoam/status says why.
+\*---------------------------------------------------------------------------*/
+
+#include "fvCFD.H"
+#include "membraneSolid.H"
+#include "membraneMeshMotion.H"
+#include "redCellMeasures.H"
+#include "reconstructFlux.H"
+#include "polyMeshTools.H"
+#include "volPointInterpolation.H"
+#include "unitConversion.H"
+#include "OFstream.H"
+
+using namespace Foam;
+
+namespace
+{
+
+//- Write the run's end state for the Python run loop
+void writeStatus(const Time& runTime, const word& state, const string& reason)
+{
+    const fileName dir(runTime.globalPath()/"postProcessing"/"rbcFoam");
+    mkDir(dir);
+    OFstream os(dir/"status");
+    os  << "state " << state << ";\ntime " << runTime.value()
+        << ";\nreason \"" << reason.c_str() << "\";\n";
+    Info<< "rbcFoam: " << state << " at t = " << runTime.value() << ": "
+        << reason.c_str() << endl;
+}
+
+bool finiteField(const volVectorField& U, const volScalarField& p)
+{
+    for (const vector& u : U.primitiveField())
+    {
+        if (!std::isfinite(u.x()) || !std::isfinite(u.y()) || !std::isfinite(u.z())) return false;
+    }
+    for (const scalar v : p.primitiveField())
+    {
+        if (!std::isfinite(v)) return false;
+    }
+    return true;
+}
+
+} // End anonymous namespace
+
+
+int main(int argc, char *argv[])
+{
+    argList::addNote
+    (
+        "Deformable red blood cells (Yeoh membrane, viscous cytosol) in Stokes"
+        " plasma flow on a moving wedge mesh"
+    );
+    argList::noParallel();
+
+    #include "setRootCase.H"
+    #include "createTime.H"
+    #include "createMesh.H"
+    #include "readControls.H"
+    #include "createFields.H"
+
+    stepInfo info;
+    const bool debugOuter = rbcDict.getOrDefault<bool>("debugOuter", false);
+    label outletPatch = mesh.boundaryMesh().findPatchID("outlet");
+
+    Info<< "\nStarting time loop\n" << endl;
+
+    while (runTime.run())
+    {
+        // State at the start of the step, to retry it with a smaller step
+        const scalar t0 = runTime.value();
+        const label index0 = runTime.timeIndex();
+        const pointField points0(mesh.points());
+        const volVectorField U0("U0", U);
+        const volScalarField p0("p0", p);
+
+        runTime++;
+        Info<< "Time = " << runTime.timeName() << "  deltaT = "
+            << runTime.deltaTValue() << endl;
+
+        bool converged = false;
+        label outer = 0;
+        pointField positions(points0);
+        for (outer = 1; outer <= nOuterMax; ++outer)
+        {
+            p.storePrevIter();
+            const volVectorField Uprev("Uprev", U);
+
+            // Provisional membrane positions x^n + dt u and their stress
+            const pointField pointU
+            (
+                volPointInterpolation::New(mesh).interpolate(U)().primitiveField()
+            );
+            positions = motion.advanceMembrane(points0, pointU, runTime.deltaTValue());
+            if (solid.stress(positions, tau, secantModulus) > 0)
+            {
+                Info<< "    membrane cells inverted at the provisional positions" << endl;
+                break;
+            }
+            {
+                const volVectorField fElastic(fvc::div(mesh.Sf() & fvc::interpolate(tau)));
+                phiForce = fvc::interpolate(fElastic) & mesh.Sf();
+            }
+
+            #include "UEqn.H"
+            // PISO-like: several pressure corrections per momentum assembly
+            for (label corr = 0; corr < nPressureCorr; ++corr)
+            {
+                #include "pEqn.H"
+            }
+
+            const scalar change =
+                gMax(mag(U.primitiveField() - Uprev.primitiveField())())
+               /(gMax(mag(U.primitiveField())()) + velocityScale);
+            info.velocityChange = change;
+            if (debugOuter)
+            {
+                Info<< "    outer " << outer << ": max|U| " << gMax(mag(U.primitiveField())())
+                    << " change " << change << endl;
+            }
+            if (!finiteField(U, p))
+            {
+                break;
+            }
+            if (outer >= nOuterMin && change < outerTolerance)
+            {
+                converged = true;
+                break;
+            }
+        }
+
+        if (!converged)
+        {
+            const scalar dt = runTime.deltaTValue();
+            const bool diverged = !finiteField(U, p);
+            const label lastOuter = min(outer, nOuterMax);
+            mesh.movePoints(points0);
+            U = U0;
+            p = p0;
+            runTime.setTime(t0, index0);
+            if (!adaptive || 0.5*dt < minDeltaT)
+            {
+                writeStatus
+                (
+                    runTime, "diverged",
+                    string(diverged ? "NaN in the solution" : "outer iterations did not converge")
+                  + " with deltaT = " + Foam::name(dt)
+                  + (adaptive ? " (minDeltaT reached)" : " (adjustTimeStep off)")
+                );
+                // The restored state is the last converged step: keep it,
+                // but never overwrite the initial fields
+                if (runTime.timeIndex() > runTime.startTimeIndex())
+                {
+                    runTime.writeNow();
+                }
+                return 4;
+            }
+            Info<< "    step not converged (" << lastOuter
+                << " outer iterations); retrying with deltaT = " << 0.5*dt << endl;
+            runTime.setDeltaT(0.5*dt);
+            continue;
+        }
+
+        // Converged: membrane points take their new positions, the fluid
+        // mesh follows
+        {
+            const pointField pointU
+            (
+                volPointInterpolation::New(mesh).interpolate(U)().primitiveField()
+            );
+            positions = motion.advanceMembrane(points0, pointU, runTime.deltaTValue());
+            mesh.movePoints(motion.newPoints(positions));
+        }
+
+        const scalarField cosOrtho
+        (
+            polyMeshTools::faceOrthogonality(mesh, mesh.faceAreas(), mesh.cellCentres())
+        );
+        const scalarField skew
+        (
+            polyMeshTools::faceSkewness
+            (
+                mesh, mesh.points(), mesh.faceCentres(), mesh.faceAreas(), mesh.cellCentres()
+            )
+        );
+        info.deltaT = runTime.deltaTValue();
+        info.outerIterations = outer;
+        info.maxNonOrthogonality =
+            radToDeg(::acos(min(1.0, max(-1.0, gMin(SubField<scalar>(cosOrtho, mesh.nInternalFaces()))))));
+        info.maxSkewness = gMax(skew);
+        info.flowRate =
+            outletPatch >= 0 ? measures.revolution()*gSum(phi.boundaryField()[outletPatch]) : 0;
+        info.wallTime = runTime.elapsedClockTime();
+        measures.write(U, p, phi, info);
+
+        Info<< "    outer iterations " << outer << ", velocity change "
+            << info.velocityChange << ", max non-orthogonality "
+            << info.maxNonOrthogonality << ", max skewness " << info.maxSkewness
+            << nl << endl;
+
+        if (info.maxNonOrthogonality > maxNonOrth || info.maxSkewness > maxSkew)
+        {
+            runTime.writeNow();
+            writeStatus
+            (
+                runTime, "remesh",
+                "mesh quality: max non-orthogonality "
+              + Foam::name(info.maxNonOrthogonality) + " (limit " + Foam::name(maxNonOrth)
+              + "), max skewness " + Foam::name(info.maxSkewness)
+              + " (limit " + Foam::name(maxSkew) + ")"
+            );
+            return 3;
+        }
+
+        runTime.write();
+
+        if (adaptive && outer < growBelow)
+        {
+            runTime.setDeltaT(min(1.25*runTime.deltaTValue(), maxDeltaT));
+        }
+    }
+
+    writeStatus(runTime, "finished", "end time reached");
+    Info<< "End\n" << endl;
+    return 0;
+}

@@ -1,0 +1,18 @@
+// Controls of the outer (elastic + pressure-velocity) iterations and of the
+// adaptive time step, from system/fvSolution RBC {} and system/controlDict
+const dictionary& rbcDict = mesh.solutionDict().subDict("RBC");
+const label nOuterMax = rbcDict.getOrDefault<label>("nOuterCorrectors", 200);
+const label nOuterMin = rbcDict.getOrDefault<label>("minOuterCorrectors", 2);
+const scalar outerTolerance = rbcDict.getOrDefault<scalar>("outerTolerance", 1e-6);
+const scalar velocityScale = rbcDict.get<scalar>("velocityScale");
+const label nNonOrthCorr = rbcDict.getOrDefault<label>("nNonOrthogonalCorrectors", 1);
+const scalar maxNonOrth = rbcDict.getOrDefault<scalar>("maxNonOrthogonality", 70);
+const scalar maxSkew = rbcDict.getOrDefault<scalar>("maxSkewness", 4);
+const scalar pressureRelax = rbcDict.getOrDefault<scalar>("pressureRelaxation", 0.3);
+const label nPressureCorr = rbcDict.getOrDefault<label>("nCorrectors", 1);
+const bool consistent = rbcDict.getOrDefault<bool>("consistent", false);
+
+const bool adaptive = runTime.controlDict().getOrDefault<bool>("adjustTimeStep", true);
+const scalar maxDeltaT = runTime.controlDict().getOrDefault<scalar>("maxDeltaT", GREAT);
+const scalar minDeltaT = runTime.controlDict().getOrDefault<scalar>("minDeltaT", 1e-9);
+const label growBelow = runTime.controlDict().getOrDefault<label>("growBelowIterations", 10);

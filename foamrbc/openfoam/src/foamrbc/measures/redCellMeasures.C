@@ -1,0 +1,138 @@
+#include "redCellMeasures.H"
+#include "IFstream.H"
+#include "OSspecific.H"
+
+Foam::redCellMeasures::redCellMeasures
+(
+    const fvMesh& mesh,
+    const membraneSolid& solid
+)
+:
+    mesh_(mesh),
+    solid_(solid),
+    revolution_(1),
+    inletPatch_(mesh.boundaryMesh().findPatchID("inlet")),
+    outletPatch_(mesh.boundaryMesh().findPatchID("outlet"))
+{
+    // Wedge angle from any off-axis point: the mesh is symmetric about z = 0
+    for (const point& p : mesh.points())
+    {
+        if (mag(p.z()) > SMALL*mag(p))
+        {
+            revolution_ = constant::mathematical::pi/Foam::atan2(mag(p.z()), p.y());
+            break;
+        }
+    }
+
+    const fileName dir(mesh.time().globalPath()/"postProcessing"/"rbcFoam");
+    mkDir(dir);
+    const fileName file(dir/"steps.csv");
+    const scalar tNow = mesh.time().value();
+
+    // Keep the lines up to the restart time, drop the rest
+    DynamicList<string> kept;
+    string header;
+    if (isFile(file))
+    {
+        IFstream is(file);
+        string line;
+        is.getLine(header);
+        while (is.good() && is.getLine(line))
+        {
+            if (line.empty()) continue;
+            const scalar t = readScalar(line.substr(0, line.find(',')));
+            if (t <= tNow*(1 + 1e-12) + VSMALL) kept.append(line);
+        }
+    }
+    out_.reset(new OFstream(file));
+    out_().precision(12);
+    OFstream& os = out_();
+    os  << "time_s,dt_s,p_inlet_Pa,p_outlet_Pa,flow_rate_m3_s,resistance_Pa_s_m3,"
+        << "max_non_orthogonality_deg,max_skewness,outer_iterations,"
+        << "velocity_change,pressure_residual,wall_time_s";
+    for (label k = 0; k < solid.nRedCells(); ++k)
+    {
+        const word s("_" + Foam::name(k));
+        os  << ",centroid_x_m" << s << ",velocity_x_m_s" << s << ",length_m" << s
+            << ",diameter_m" << s << ",aspect_ratio" << s << ",volume_m3" << s
+            << ",area_m2" << s;
+    }
+    os  << nl;
+    for (const string& line : kept) os << line.c_str() << nl;
+    os.flush();
+}
+
+
+Foam::scalar Foam::redCellMeasures::patchMean
+(
+    const volScalarField& p,
+    label patchi
+) const
+{
+    if (patchi < 0) return 0;
+    const scalarField& magSf = mesh_.magSf().boundaryField()[patchi];
+    return gSum(p.boundaryField()[patchi]*magSf)/max(gSum(magSf), VSMALL);
+}
+
+
+Foam::scalar Foam::redCellMeasures::cellVolume(label k) const
+{
+    scalar v = 0;
+    for (const label c : solid_.membraneCells(k)) v += mesh_.V()[c];
+    for (const label c : solid_.cytosolCells(k)) v += mesh_.V()[c];
+    return revolution_*v;
+}
+
+
+void Foam::redCellMeasures::write
+(
+    const volVectorField& U,
+    const volScalarField& p,
+    const surfaceScalarField& phi,
+    const stepInfo& info
+)
+{
+    const scalar pIn = patchMean(p, inletPatch_);
+    const scalar pOut = patchMean(p, outletPatch_);
+    const scalar Q = info.flowRate;
+
+    OFstream& os = out_();
+    os  << mesh_.time().value() << ',' << info.deltaT << ',' << pIn << ','
+        << pOut << ',' << Q << ',' << (mag(Q) > VSMALL ? (pIn - pOut)/Q : 0)
+        << ',' << info.maxNonOrthogonality << ',' << info.maxSkewness << ','
+        << info.outerIterations << ',' << info.velocityChange << ','
+        << info.pressureResidual << ',' << info.wallTime;
+
+    const pointField& pts = mesh_.points();
+    for (label k = 0; k < solid_.nRedCells(); ++k)
+    {
+        scalar vol = 0, xMoment = 0, uMoment = 0;
+        for (const labelList* cells : {&solid_.membraneCells(k), &solid_.cytosolCells(k)})
+        {
+            for (const label c : *cells)
+            {
+                vol += mesh_.V()[c];
+                xMoment += mesh_.V()[c]*mesh_.C()[c].x();
+                uMoment += mesh_.V()[c]*U[c].x();
+            }
+        }
+        scalar xMin = GREAT, xMax = -GREAT, rMax = 0;
+        for (const label c : solid_.membraneCells(k))
+        {
+            for (const label pi : mesh_.cellPoints()[c])
+            {
+                xMin = min(xMin, pts[pi].x());
+                xMax = max(xMax, pts[pi].x());
+                rMax = max(rMax, Foam::sqrt(sqr(pts[pi].y()) + sqr(pts[pi].z())));
+            }
+        }
+        scalar area = 0;
+        for (const label f : solid_.outerFaces(k)) area += mesh_.magSf()[f];
+        const scalar L = xMax - xMin, D = 2*rMax;
+        os  << ',' << xMoment/vol << ',' << uMoment/vol << ',' << L << ',' << D
+            << ',' << L/max(D, VSMALL) << ',' << revolution_*vol << ','
+            << revolution_*area;
+    }
+    os  << nl;
+    os.flush();
+}

@@ -1,0 +1,68 @@
+/*---------------------------------------------------------------------------*\
+Class
+    Foam::redCellMeasures
+
+Description
+    The per-step record of rbcFoam: one CSV line per time step in
+    postProcessing/rbcFoam/steps.csv (columns documented in docs/rbcFoam.md).
+    Wedge quantities are scaled to the full revolution (x 2 pi/alpha).
+    On a restart the file is appended to, after dropping lines later than the
+    restart time, so the series has no duplicates.
+\*---------------------------------------------------------------------------*/
+
+#ifndef foamrbc_redCellMeasures_H
+#define foamrbc_redCellMeasures_H
+
+#include "fvMesh.H"
+#include "volFields.H"
+#include "surfaceFields.H"
+#include "membraneSolid.H"
+#include "OFstream.H"
+
+namespace Foam
+{
+
+struct stepInfo
+{
+    scalar deltaT = 0;
+    label outerIterations = 0;
+    scalar velocityChange = 0;
+    scalar pressureResidual = 0;
+    scalar maxNonOrthogonality = 0;
+    scalar maxSkewness = 0;
+    scalar flowRate = 0;
+    scalar wallTime = 0;
+};
+
+class redCellMeasures
+{
+    const fvMesh& mesh_;
+    const membraneSolid& solid_;
+    scalar revolution_;
+    label inletPatch_, outletPatch_;
+    autoPtr<OFstream> out_;
+
+    scalar patchMean(const volScalarField& p, label patchi) const;
+
+public:
+
+    redCellMeasures(const fvMesh& mesh, const membraneSolid& solid);
+
+    //- Full revolution over wedge angle
+    scalar revolution() const { return revolution_; }
+
+    //- Volume of red cell k (membrane + cytosol) [m^3]
+    scalar cellVolume(label k) const;
+
+    void write
+    (
+        const volVectorField& U,
+        const volScalarField& p,
+        const surfaceScalarField& phi,
+        const stepInfo& info
+    );
+};
+
+} // End namespace Foam
+
+#endif

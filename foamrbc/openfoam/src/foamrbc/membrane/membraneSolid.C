@@ -1,0 +1,208 @@
+#include "membraneSolid.H"
+
+Foam::membraneSolid::membraneSolid(const fvMesh& mesh)
+:
+    mesh_(mesh),
+    dict_
+    (
+        IOobject
+        (
+            "membraneProperties",
+            mesh.time().constant(),
+            mesh,
+            IOobject::MUST_READ,
+            IOobject::NO_WRITE
+        )
+    ),
+    law_(mechanicalLaw::New(dict_.subDict("mechanicalLaw"))),
+    isMembraneCell_(mesh.nCells()),
+    isMembranePoint_(mesh.nPoints()),
+    referencePoints_()
+{
+    findZones();
+
+    // The reference configuration is stored with the case; without it the
+    // initial mesh is the reference (not the current one: on a restart the
+    // mesh has moved)
+    IOobject refIO
+    (
+        "pointReference",
+        mesh.time().constant(),
+        mesh,
+        IOobject::MUST_READ,
+        IOobject::NO_WRITE,
+        false
+    );
+    if (refIO.typeHeaderOk<pointIOField>(true))
+    {
+        referencePoints_ = pointIOField(refIO);
+    }
+    else
+    {
+        referencePoints_ = pointIOField
+        (
+            IOobject
+            (
+                "points",
+                mesh.time().constant(),
+                polyMesh::meshSubDir,
+                mesh,
+                IOobject::MUST_READ,
+                IOobject::NO_WRITE,
+                false
+            )
+        );
+        write();
+    }
+    if (referencePoints_.size() != mesh.nPoints())
+    {
+        FatalErrorInFunction
+            << "constant/pointReference has " << referencePoints_.size()
+            << " points, the mesh " << mesh.nPoints()
+            << exit(FatalError);
+    }
+}
+
+
+void Foam::membraneSolid::findZones()
+{
+    const cellZoneMesh& zones = mesh_.cellZones();
+    const label nRed = dict_.get<label>("nCells");
+    if (nRed < 0)
+    {
+        FatalIOErrorInFunction(dict_)
+            << "entry 'nCells' = " << nRed << " must be >= 0" << exit(FatalIOError);
+    }
+    membraneCells_.setSize(nRed);
+    cytosolCells_.setSize(nRed);
+    outerFaces_.setSize(nRed);
+
+    const label plasmaZone = zones.findZoneID("plasma");
+    if (plasmaZone < 0)
+    {
+        FatalErrorInFunction
+            << "the mesh has no cellZone 'plasma'; zones: " << zones.names()
+            << exit(FatalError);
+    }
+    labelList zoneOfCell(mesh_.nCells(), -1);
+    forAll(zones, zonei)
+    {
+        for (const label celli : zones[zonei]) zoneOfCell[celli] = zonei;
+    }
+
+    for (label k = 0; k < nRed; ++k)
+    {
+        const word mName("membrane_" + Foam::name(k));
+        const word cName("cytosol_" + Foam::name(k));
+        const label mz = zones.findZoneID(mName);
+        const label cz = zones.findZoneID(cName);
+        if (mz < 0 || cz < 0)
+        {
+            FatalErrorInFunction
+                << "membraneProperties says nCells " << nRed
+                << " but the mesh has no cellZone '" << (mz < 0 ? mName : cName)
+                << "'; zones: " << zones.names() << exit(FatalError);
+        }
+        membraneCells_[k] = zones[mz];
+        cytosolCells_[k] = zones[cz];
+        for (const label celli : zones[mz])
+        {
+            isMembraneCell_.set(celli);
+            for (const label pointi : mesh_.cellPoints()[celli])
+            {
+                isMembranePoint_.set(pointi);
+            }
+        }
+
+        DynamicList<label> outer;
+        for (label facei = 0; facei < mesh_.nInternalFaces(); ++facei)
+        {
+            const label zo = zoneOfCell[mesh_.faceOwner()[facei]];
+            const label zn = zoneOfCell[mesh_.faceNeighbour()[facei]];
+            if ((zo == mz && zn == plasmaZone) || (zo == plasmaZone && zn == mz))
+            {
+                outer.append(facei);
+            }
+        }
+        outerFaces_[k].transfer(outer);
+    }
+}
+
+
+Foam::tensor Foam::membraneSolid::deformationGradient
+(
+    label celli,
+    const pointField& x
+) const
+{
+    const labelList& pts = mesh_.cellPoints()[celli];
+    vector xMean(Zero), XMean(Zero);
+    for (const label p : pts)
+    {
+        xMean += x[p];
+        XMean += referencePoints_[p];
+    }
+    xMean /= pts.size();
+    XMean /= pts.size();
+
+    tensor XX(Zero), xX(Zero);
+    for (const label p : pts)
+    {
+        const vector dX(referencePoints_[p] - XMean);
+        const vector dx(x[p] - xMean);
+        XX += dX*dX;
+        xX += dx*dX;
+    }
+    return xX & inv(XX);
+}
+
+
+Foam::label Foam::membraneSolid::stress
+(
+    const pointField& x,
+    volSymmTensorField& tau,
+    volScalarField& secantModulus
+) const
+{
+    tau.primitiveFieldRef() = Zero;
+    secantModulus.primitiveFieldRef() = 0;
+    label nInverted = 0;
+    for (const labelList& cells : membraneCells_)
+    {
+        for (const label celli : cells)
+        {
+            const tensor F(deformationGradient(celli, x));
+            // An inverted or crushed cell has no meaningful stress: report it
+            // so the step is retried with a smaller time step
+            if (det(F) < 0.2)
+            {
+                ++nInverted;
+                continue;
+            }
+            tau[celli] = law_->stress(F);
+            secantModulus[celli] =
+                law_->secantShearModulus(mechanicalLaw::isochoricI1(F));
+        }
+    }
+    tau.correctBoundaryConditions();
+    secantModulus.correctBoundaryConditions();
+    return returnReduce(nInverted, sumOp<label>());
+}
+
+
+void Foam::membraneSolid::write() const
+{
+    pointIOField out
+    (
+        IOobject
+        (
+            "pointReference",
+            mesh_.time().constant(),
+            mesh_,
+            IOobject::NO_READ,
+            IOobject::NO_WRITE
+        ),
+        referencePoints_
+    );
+    out.write();
+}

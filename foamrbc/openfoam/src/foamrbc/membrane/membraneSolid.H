@@ -1,0 +1,92 @@
+/*---------------------------------------------------------------------------*\
+Class
+    Foam::membraneSolid
+
+Description
+    The membrane solids of the red cells: zones membrane_k (and the cytosol
+    zones cytosol_k they enclose), their reference configuration and the
+    elastic extra stress from the hyperelastic law.
+
+    The membrane cells move with the material, so a membrane point's current
+    position x and its reference position X give the deformation. Per cell,
+    F = dx/dX is the least-squares fit over the cell's points; on the wedge
+    this fit contains the hoop stretch r/R exactly, since the wedge points sit
+    at +-alpha/2 around the axis in both configurations.
+
+    The reference configuration is constant/pointReference (all mesh points;
+    only membrane points are used). Without that file it is the initial mesh,
+    i.e. the cell starts unstressed. A pre-stressed start writes a
+    pointReference whose membrane points differ from the mesh.
+\*---------------------------------------------------------------------------*/
+
+#ifndef foamrbc_membraneSolid_H
+#define foamrbc_membraneSolid_H
+
+#include "fvMesh.H"
+#include "volFields.H"
+#include "pointFields.H"
+#include "mechanicalLaw.H"
+#include "bitSet.H"
+
+namespace Foam
+{
+
+class membraneSolid
+{
+    const fvMesh& mesh_;
+
+    IOdictionary dict_;
+
+    autoPtr<mechanicalLaw> law_;
+
+    //- Cells of membrane_k and cytosol_k for each red cell k
+    List<labelList> membraneCells_;
+    List<labelList> cytosolCells_;
+
+    //- Any membrane cell / point
+    bitSet isMembraneCell_;
+    bitSet isMembranePoint_;
+
+    //- Faces between membrane_k and plasma (the cell's outer surface)
+    List<labelList> outerFaces_;
+
+    //- Reference positions of all points (used at membrane points)
+    pointField referencePoints_;
+
+    void findZones();
+
+public:
+
+    membraneSolid(const fvMesh& mesh);
+
+    label nRedCells() const { return membraneCells_.size(); }
+    const mechanicalLaw& law() const { return law_(); }
+    const dictionary& dict() const { return dict_; }
+    const labelList& membraneCells(label k) const { return membraneCells_[k]; }
+    const labelList& cytosolCells(label k) const { return cytosolCells_[k]; }
+    const labelList& outerFaces(label k) const { return outerFaces_[k]; }
+    const bitSet& isMembraneCell() const { return isMembraneCell_; }
+    const bitSet& isMembranePoint() const { return isMembranePoint_; }
+    const pointField& referencePoints() const { return referencePoints_; }
+
+    //- Least-squares deformation gradient of a membrane cell for the
+    //  point positions x
+    tensor deformationGradient(label celli, const pointField& x) const;
+
+    //- Elastic extra stress in membrane cells (zero elsewhere) and the
+    //  secant shear modulus 2 W1 there, for point positions x; returns the
+    //  number of membrane cells too deformed to evaluate (det F < 0.2)
+    label stress
+    (
+        const pointField& x,
+        volSymmTensorField& tau,
+        volScalarField& secantModulus
+    ) const;
+
+    //- Write the reference configuration (with the mesh, for restarts)
+    void write() const;
+};
+
+} // End namespace Foam
+
+#endif

@@ -1,0 +1,217 @@
+#include "membraneMeshMotion.H"
+#include "fvm.H"
+#include "fvc.H"
+#include "volPointInterpolation.H"
+#include "wedgeFvPatch.H"
+#include "wallFvPatch.H"
+#include "SortableList.H"
+
+Foam::membraneMeshMotion::membraneMeshMotion
+(
+    fvMesh& mesh,
+    const membraneSolid& solid
+)
+:
+    mesh_(mesh),
+    solid_(solid),
+    points0_
+    (
+        IOobject
+        (
+            "points",
+            mesh.time().constant(),
+            polyMesh::meshSubDir,
+            mesh,
+            IOobject::MUST_READ,
+            IOobject::NO_WRITE,
+            false
+        )
+    ),
+    radialDir_(mesh.nPoints(), Zero),
+    onAxis_(mesh.nPoints()),
+    onWall_(mesh.nPoints()),
+    onEnds_(mesh.nPoints()),
+    cellDisplacement_
+    (
+        IOobject
+        (
+            "cellDisplacement",
+            mesh.time().timeName(),
+            mesh,
+            IOobject::NO_READ,
+            IOobject::NO_WRITE
+        ),
+        mesh,
+        dimensionedVector(dimLength, Zero),
+        [&]()
+        {
+            // slip on wall and ends (points slide along them), wedge on front/back
+            wordList types(mesh.boundary().size(), "slip");
+            forAll(mesh.boundary(), patchi)
+            {
+                if (isA<wedgeFvPatch>(mesh.boundary()[patchi]))
+                {
+                    types[patchi] = "wedge";
+                }
+            }
+            return types;
+        }()
+    )
+{
+    const scalar rTol = 1e-9*mesh.bounds().mag();
+    forAll(points0_, pointi)
+    {
+        const point& p = points0_[pointi];
+        const scalar r = Foam::sqrt(sqr(p.y()) + sqr(p.z()));
+        if (r < rTol)
+        {
+            onAxis_.set(pointi);
+        }
+        else
+        {
+            radialDir_[pointi] = vector(0, p.y()/r, p.z()/r);
+        }
+    }
+
+    DynamicList<scalar> wx, wr;
+    forAll(mesh.boundary(), patchi)
+    {
+        const polyPatch& pp = mesh.boundaryMesh()[patchi];
+        if (isA<wedgeFvPatch>(mesh.boundary()[patchi])) continue;
+        const bool wall = isA<wallFvPatch>(mesh.boundary()[patchi]);
+        for (const label pointi : pp.meshPoints())
+        {
+            if (wall)
+            {
+                onWall_.set(pointi);
+                const vector2D m(meridian(points0_[pointi]));
+                wx.append(m.x());
+                wr.append(m.y());
+            }
+            else
+            {
+                onEnds_.set(pointi);
+            }
+        }
+    }
+    SortableList<scalar> sortedX(wx);
+    wallX_.setSize(wx.size());
+    wallR_.setSize(wx.size());
+    forAll(sortedX, i)
+    {
+        wallX_[i] = sortedX[i];
+        wallR_[i] = wr[sortedX.indices()[i]];
+    }
+}
+
+
+Foam::scalar Foam::membraneMeshMotion::wallRadius(scalar x) const
+{
+    if (wallX_.empty()) return 0;
+    if (x <= wallX_.first()) return wallR_.first();
+    if (x >= wallX_.last()) return wallR_.last();
+    label lo = 0, hi = wallX_.size() - 1;
+    while (hi - lo > 1)
+    {
+        const label mid = (lo + hi)/2;
+        (wallX_[mid] <= x ? lo : hi) = mid;
+    }
+    const scalar w = (x - wallX_[lo])/max(wallX_[hi] - wallX_[lo], VSMALL);
+    return (1 - w)*wallR_[lo] + w*wallR_[hi];
+}
+
+
+Foam::tmp<Foam::pointField> Foam::membraneMeshMotion::advanceMembrane
+(
+    const pointField& x,
+    const vectorField& pointVelocity,
+    scalar dt
+) const
+{
+    tmp<pointField> tnew(new pointField(x));
+    pointField& xNew = tnew.ref();
+    const bitSet& isMembrane = solid_.isMembranePoint();
+    for (const label pointi : isMembrane)
+    {
+        const vector2D m(meridian(x[pointi]));
+        const vector& u = pointVelocity[pointi];
+        const scalar xn = m.x() + dt*u.x();
+        const scalar rn = onAxis_.test(pointi) ? 0 : max(m.y() + dt*(u & radialDir_[pointi]), 0);
+        xNew[pointi] = onWedge(pointi, xn, rn);
+    }
+    return tnew;
+}
+
+
+Foam::tmp<Foam::pointField> Foam::membraneMeshMotion::newPoints
+(
+    const pointField& membranePositions
+)
+{
+    const bitSet& isMembrane = solid_.isMembranePoint();
+    const bitSet& isMembraneCell = solid_.isMembraneCell();
+
+    // Distance of each cell to the nearest membrane point sets the smoothing
+    // diffusivity (brute force: a few hundred membrane points)
+    DynamicList<point> membranePts;
+    for (const label pointi : isMembrane) membranePts.append(membranePositions[pointi]);
+
+    volScalarField diffusivity
+    (
+        IOobject("meshDiffusivity", mesh_.time().timeName(), mesh_),
+        mesh_,
+        dimensionedScalar("one", dimless, 1.0),
+        "zeroGradient"
+    );
+    const scalar h = Foam::cbrt(gMin(mesh_.V()));
+    forAll(mesh_.C(), celli)
+    {
+        scalar d2 = GREAT;
+        for (const point& p : membranePts) d2 = min(d2, magSqr(mesh_.C()[celli] - p));
+        diffusivity[celli] = 1.0/(d2 + sqr(h));
+    }
+    diffusivity.correctBoundaryConditions();
+
+    // Membrane cells are held at their material displacement
+    labelList heldCells(isMembraneCell.toc());
+    vectorField heldValues(heldCells.size(), Zero);
+    forAll(heldCells, i)
+    {
+        const labelList& pts = mesh_.cellPoints()[heldCells[i]];
+        for (const label p : pts) heldValues[i] += membranePositions[p] - points0_[p];
+        heldValues[i] /= pts.size();
+    }
+
+    fvVectorMatrix dEqn(fvm::laplacian(diffusivity, cellDisplacement_));
+    dEqn.setValues(heldCells, heldValues);
+    dEqn.solve(mesh_.solverDict("cellDisplacement"));
+
+    const pointField pointDisplacement
+    (
+        volPointInterpolation::New(mesh_).interpolate(cellDisplacement_)().primitiveField()
+    );
+
+    tmp<pointField> tnew(new pointField(mesh_.nPoints()));
+    pointField& xNew = tnew.ref();
+    forAll(xNew, pointi)
+    {
+        if (isMembrane.test(pointi))
+        {
+            xNew[pointi] = membranePositions[pointi];
+            continue;
+        }
+        const vector2D m0(meridian(points0_[pointi]));
+        const vector& d = pointDisplacement[pointi];
+        scalar x = m0.x() + d.x();
+        scalar r = m0.y() + (d & radialDir_[pointi]);
+        if (onEnds_.test(pointi)) x = m0.x();          // ends: slide radially
+        if (onAxis_.test(pointi)) r = 0;               // axis: slide along it
+        if (onWall_.test(pointi))
+        {
+            if (onEnds_.test(pointi)) x = m0.x();      // corners stay
+            r = wallRadius(x);                          // wall: slide along it
+        }
+        xNew[pointi] = onWedge(pointi, x, max(r, 0));
+    }
+    return tnew;
+}

@@ -1,0 +1,83 @@
+/*---------------------------------------------------------------------------*\
+Class
+    Foam::membraneMeshMotion
+
+Description
+    Moves the mesh of the seed's standard ALE: membrane points follow the
+    material, wall points slide along the (fixed) wall, inlet/outlet points
+    slide radially, axis points slide along the axis, and the fluid points
+    in between follow by a Laplacian smoothing of the total displacement
+    from the initial mesh (no drift), with a diffusivity 1/d^2 in the
+    distance d to the nearest membrane point so that cells near the cells
+    move almost rigidly instead of folding.
+
+    Everything is done in meridian coordinates (x, r): a point keeps its
+    wedge angle, so the wedge stays planar whatever the displacement.
+
+    The camera frame will slot in here: its mesh is the reference mesh
+    translated by m_c plus a bearing solved the same way.
+\*---------------------------------------------------------------------------*/
+
+#ifndef foamrbc_membraneMeshMotion_H
+#define foamrbc_membraneMeshMotion_H
+
+#include "fvMesh.H"
+#include "volFields.H"
+#include "membraneSolid.H"
+
+namespace Foam
+{
+
+class membraneMeshMotion
+{
+    fvMesh& mesh_;
+    const membraneSolid& solid_;
+
+    //- The initial mesh (constant/polyMesh/points)
+    pointIOField points0_;
+
+    //- Unit radial direction of every point in the y-z plane (0 on the axis)
+    vectorField radialDir_;
+
+    //- Point kinds
+    bitSet onAxis_, onWall_, onEnds_;
+
+    //- The wall as r(x), from the initial wall points (sorted by x)
+    scalarField wallX_, wallR_;
+
+    volVectorField cellDisplacement_;
+
+    scalar wallRadius(scalar x) const;
+
+public:
+
+    membraneMeshMotion(fvMesh& mesh, const membraneSolid& solid);
+
+    //- Meridian coordinates (x, r) of a point
+    static vector2D meridian(const point& p)
+    {
+        return vector2D(p.x(), Foam::sqrt(sqr(p.y()) + sqr(p.z())));
+    }
+
+    //- The point at meridian position (x, r) on point i's wedge plane
+    point onWedge(label pointi, scalar x, scalar r) const
+    {
+        return point(x, 0, 0) + r*radialDir_[pointi];
+    }
+
+    //- Advance membrane points by dt*pointVelocity (meridian components),
+    //  other points unchanged
+    tmp<pointField> advanceMembrane
+    (
+        const pointField& x,
+        const vectorField& pointVelocity,
+        scalar dt
+    ) const;
+
+    //- New mesh points for the given membrane point positions
+    tmp<pointField> newPoints(const pointField& membranePositions);
+};
+
+} // End namespace Foam
+
+#endif
