@@ -70,6 +70,23 @@ volSymmTensorField tau
     dimensionedSymmTensor("tau", dimPressure, Zero),
     "zeroGradient"
 );
+// Deformation gradient of the membrane cells, a state advanced each step by
+// F <- (I + dt grad(U)^T) F; at the start it comes from the points and their
+// reference positions (constant/pointReference), on a restart from the
+// time directory
+volTensorField F
+(
+    IOobject("F", runTime.timeName(), mesh, IOobject::READ_IF_PRESENT, IOobject::AUTO_WRITE),
+    mesh,
+    dimensionedTensor("I", dimless, tensor::I),
+    "zeroGradient"
+);
+if (!F.headerOk())
+{
+    F.primitiveFieldRef() = solid.deformationGradients(mesh.points());
+    F.correctBoundaryConditions();
+}
+
 volScalarField secantModulus
 (
     IOobject("secantModulus", runTime.timeName(), mesh),
@@ -81,6 +98,13 @@ volScalarField secantModulus
 // Elastic force as a face "flux" (N/m^3 x m^2): enters the pressure equation
 // and, reconstructed, the momentum equation, so that at rest it is balanced
 // by the pressure gradient at faces (as interFoam does for surface tension)
+volVectorField fElastic
+(
+    IOobject("fElastic", runTime.timeName(), mesh),
+    mesh,
+    dimensionedVector("f", dimForce/dimVolume, Zero),
+    "zeroGradient"
+);
 surfaceScalarField phiForce
 (
     IOobject("phiElastic", runTime.timeName(), mesh),

@@ -98,41 +98,66 @@ int main(int argc, char *argv[])
         Info<< "Time = " << runTime.timeName() << "  deltaT = "
             << runTime.deltaTValue() << endl;
 
+        // Deformation at the start of the step: the cell state F, advanced
+        // by the same cell velocity gradient the momentum equation sees
+        const tensorField Fn(F.primitiveField());
+
         bool converged = false;
         label outer = 0;
-        pointField positions(points0);
+        label nInverted = 0;
         for (outer = 1; outer <= nOuterMax; ++outer)
         {
             p.storePrevIter();
             const volVectorField Uprev("Uprev", U);
 
-            // Provisional membrane positions x^n + dt u and their stress
-            const pointField pointU
-            (
-                volPointInterpolation::New(mesh).interpolate(U)().primitiveField()
-            );
-            positions = motion.advanceMembrane(points0, pointU, runTime.deltaTValue());
-            if (solid.stress(positions, tau, secantModulus) > 0)
+            // Provisional stress after the step, from the cell velocity gradient
+            // of the iterate U* (the implicit elastic viscosity is relative to it)
+            const volVectorField Ustar("Ustar", U);
             {
-                Info<< "    membrane cells inverted at the provisional positions" << endl;
-                break;
+                volSymmTensorField tauTrial("tauTrial", tau);
+                volScalarField modulusTrial("modulusTrial", secantModulus);
+                nInverted = solid.stress
+                (
+                    Fn, fvc::grad(U)(), runTime.deltaTValue(), tauTrial, modulusTrial
+                );
+                if (nInverted == 0)
+                {
+                    tau = tauTrial;
+                    secantModulus = modulusTrial;
+                }
+                else if (debugOuter)
+                {
+                    Info<< "    outer " << outer << ": " << nInverted
+                        << " membrane cells folded at the provisional positions" << endl;
+                }
             }
-            {
-                const volVectorField fElastic(fvc::div(mesh.Sf() & fvc::interpolate(tau)));
-                phiForce = fvc::interpolate(fElastic) & mesh.Sf();
-            }
+            fElastic = fvc::div(mesh.Sf() & fvc::interpolate(tau));
+            phiForce = fvc::interpolate(fElastic) & mesh.Sf();
 
-            #include "UEqn.H"
-            // PISO-like: several pressure corrections per momentum assembly
-            for (label corr = 0; corr < nPressureCorr; ++corr)
+            // Pressure-velocity iterations at fixed elastic stress: the
+            // pressure must have caught up with the elastic load before the
+            // stress is re-evaluated, or the two chase each other
+            for (label inner = 0; inner < nInner; ++inner)
             {
-                #include "pEqn.H"
+                #include "UEqn.H"
+                // PISO-like: several pressure corrections per momentum assembly
+                for (label corr = 0; corr < nPressureCorr; ++corr)
+                {
+                    #include "pEqn.H"
+                }
             }
 
             const scalar change =
                 gMax(mag(U.primitiveField() - Uprev.primitiveField())())
                /(gMax(mag(U.primitiveField())()) + velocityScale);
             info.velocityChange = change;
+            if (debugOuter && outer == 12)
+            {
+                const label worst = findMax(mag(U.primitiveField())());
+                Info<< "    worst cell " << worst << " at " << mesh.C()[worst]
+                    << " membrane " << solid.isMembraneCell().test(worst)
+                    << " U " << U[worst] << " tau " << tau[worst] << endl;
+            }
             if (debugOuter)
             {
                 Info<< "    outer " << outer << ": max|U| " << gMax(mag(U.primitiveField())())
@@ -142,7 +167,7 @@ int main(int argc, char *argv[])
             {
                 break;
             }
-            if (outer >= nOuterMin && change < outerTolerance)
+            if (outer >= nOuterMin && change < outerTolerance && nInverted == 0)
             {
                 converged = true;
                 break;
@@ -181,14 +206,18 @@ int main(int argc, char *argv[])
             continue;
         }
 
-        // Converged: membrane points take their new positions, the fluid
-        // mesh follows
+        // Converged: the deformation takes its new value, membrane points
+        // their new positions, the fluid mesh follows
+        solid.advanceDeformation(Fn, fvc::grad(U)(), runTime.deltaTValue(), F);
         {
             const pointField pointU
             (
                 volPointInterpolation::New(mesh).interpolate(U)().primitiveField()
             );
-            positions = motion.advanceMembrane(points0, pointU, runTime.deltaTValue());
+            const pointField positions
+            (
+                motion.advanceMembrane(points0, pointU, runTime.deltaTValue())
+            );
             mesh.movePoints(motion.newPoints(positions));
         }
 

@@ -9,7 +9,13 @@ const label nNonOrthCorr = rbcDict.getOrDefault<label>("nNonOrthogonalCorrectors
 const scalar maxNonOrth = rbcDict.getOrDefault<scalar>("maxNonOrthogonality", 70);
 const scalar maxSkew = rbcDict.getOrDefault<scalar>("maxSkewness", 4);
 const scalar pressureRelax = rbcDict.getOrDefault<scalar>("pressureRelaxation", 0.3);
+const label nInner = rbcDict.getOrDefault<label>("nInnerCorrectors", 1);
 const label nPressureCorr = rbcDict.getOrDefault<label>("nCorrectors", 1);
+// eta = factor x 2 W1 x dt: a factor above 1 over-damps the fixed-point
+// iteration on the positions (stabler, more iterations); it does not change
+// the converged solution
+const scalar elasticViscosityFactor = rbcDict.getOrDefault<scalar>("elasticViscosityFactor", 1.0);
+const bool forceInCells = rbcDict.getOrDefault<bool>("forceInCells", false);
 const bool consistent = rbcDict.getOrDefault<bool>("consistent", false);
 
 const bool adaptive = runTime.controlDict().getOrDefault<bool>("adjustTimeStep", true);

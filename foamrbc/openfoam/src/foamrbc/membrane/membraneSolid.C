@@ -190,6 +190,65 @@ Foam::label Foam::membraneSolid::stress
 }
 
 
+Foam::tmp<Foam::tensorField> Foam::membraneSolid::deformationGradients
+(
+    const pointField& x
+) const
+{
+    tmp<tensorField> tF(new tensorField(mesh_.nCells(), tensor::I));
+    for (const label celli : isMembraneCell_)
+    {
+        tF.ref()[celli] = deformationGradient(celli, x);
+    }
+    return tF;
+}
+
+
+Foam::label Foam::membraneSolid::stress
+(
+    const tensorField& Fn,
+    const volTensorField& gradU,
+    scalar dt,
+    volSymmTensorField& tau,
+    volScalarField& secantModulus
+) const
+{
+    tau.primitiveFieldRef() = Zero;
+    secantModulus.primitiveFieldRef() = 0;
+    label nInverted = 0;
+    for (const label celli : isMembraneCell_)
+    {
+        const tensor F((tensor::I + dt*gradU[celli].T()) & Fn[celli]);
+        if (det(F) < 0.2)
+        {
+            ++nInverted;
+            continue;
+        }
+        tau[celli] = law_->stress(F);
+        secantModulus[celli] = law_->secantShearModulus(mechanicalLaw::isochoricI1(F));
+    }
+    tau.correctBoundaryConditions();
+    secantModulus.correctBoundaryConditions();
+    return returnReduce(nInverted, sumOp<label>());
+}
+
+
+void Foam::membraneSolid::advanceDeformation
+(
+    const tensorField& Fn,
+    const volTensorField& gradU,
+    scalar dt,
+    volTensorField& F
+) const
+{
+    for (const label celli : isMembraneCell_)
+    {
+        F[celli] = (tensor::I + dt*gradU[celli].T()) & Fn[celli];
+    }
+    F.correctBoundaryConditions();
+}
+
+
 void Foam::membraneSolid::write() const
 {
     pointIOField out

@@ -83,6 +83,34 @@ public:
         volScalarField& secantModulus
     ) const;
 
+    //- Deformation gradient of every membrane cell (identity elsewhere) for
+    //  the point positions x
+    tmp<tensorField> deformationGradients(const pointField& x) const;
+
+    //- Stress after a step dt of the velocity gradient gradU from the
+    //  deformation Fn: F = (I + dt L) Fn with L = grad(U)^T. Evaluating the
+    //  provisional stress from the same cell gradient that the implicit
+    //  elastic viscosity acts on keeps the outer iterations contracting;
+    //  point-interpolated velocities do not (they see membrane modes the
+    //  cell Laplacian does not damp). Returns the number of folded cells.
+    label stress
+    (
+        const tensorField& Fn,
+        const volTensorField& gradU,
+        scalar dt,
+        volSymmTensorField& tau,
+        volScalarField& secantModulus
+    ) const;
+
+    //- F <- (I + dt L) Fn in membrane cells
+    void advanceDeformation
+    (
+        const tensorField& Fn,
+        const volTensorField& gradU,
+        scalar dt,
+        volTensorField& F
+    ) const;
+
     //- Write the reference configuration (with the mesh, for restarts)
     void write() const;
 };
