@@ -52,3 +52,46 @@ def test_run_on_a_scene_without_its_solver_says_what_is_missing(tmp_path, capsys
     assert main(["run", str(case)]) == 1
     err = capsys.readouterr().err
     assert "rbcFoam" in err and "mesh is ready" in err
+
+
+def test_rendered_dictionaries_parse_and_carry_the_scene(tmp_path):
+    """Every rendered dictionary is valid OpenFOAM syntax (PyFoam's parser) with the scene's values."""
+    from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
+
+    scene = load_scene("capillary-1")
+    case = tmp_path / "c1"
+    make_case(scene, case, progress=lambda *_: None)
+    for rel in ("system/controlDict", "system/fvSchemes", "system/fvSolution",
+                "constant/transportProperties", "constant/membraneProperties"):
+        ParsedParameterFile(str(case / rel))  # raises on a syntax error
+    transport = ParsedParameterFile(str(case / "constant/transportProperties"))
+    assert transport["zones"]["plasma"]["mu"] == pytest.approx(scene["fluid"]["plasma_viscosity_Pa_s"])
+    assert transport["zones"]["cytosol"]["mu"] == pytest.approx(scene["fluid"]["cytosol_viscosity_Pa_s"])
+    assert transport["nu"] == pytest.approx(scene["fluid"]["plasma_viscosity_Pa_s"] / scene["fluid"]["density_kg_m3"])
+    law = ParsedParameterFile(str(case / "constant/membraneProperties"))["mechanicalLaw"]
+    assert law["type"] == "yeoh"
+    assert law["G0"] == pytest.approx(56.5) and law["C"] == pytest.approx(1.883)
+
+
+@needs_openfoam
+def test_mesh_quality_per_zone_on_a_made_case(tmp_path):
+    """foamrbcMeshQuality on a wedge mesh with zones: whole-mesh figures equal checkMesh's (1 %)."""
+    from foamrbc.foam import build
+
+    build(progress=lambda *_: None)
+    case = tmp_path / "c1"
+    make_case(load_scene("capillary-1"), case, progress=lambda *_: None)
+    out = case / "quality.json"
+    run_program("foamrbcMeshQuality", case, ["-output", str(out)])
+    regions = json.loads(out.read_text())["regions"]
+    log = run_program("checkMesh", case, ["-allGeometry", "-allTopology"], check=False).log.read_text()
+    import re
+
+    max_non_orth = float(re.search(r"Mesh non-orthogonality Max: ([0-9.eE+-]+)", log).group(1))
+    max_skew = float(re.search(r"Max skewness = ([0-9.eE+-]+)", log).group(1).rstrip("."))
+    assert regions["mesh"]["max_non_orthogonality_deg"] == pytest.approx(max_non_orth, rel=0.01)
+    assert regions["mesh"]["max_skewness"] == pytest.approx(max_skew, rel=0.01)
+    assert set(regions) == {"mesh", "plasma", "membrane_0", "cytosol_0"}
+    assert sum(regions[z]["cells"] for z in ("plasma", "membrane_0", "cytosol_0")) == regions["mesh"]["cells"]
+    for zone in ("plasma", "membrane_0", "cytosol_0"):
+        assert regions[zone]["max_non_orthogonality_deg"] <= regions["mesh"]["max_non_orthogonality_deg"]
