@@ -122,6 +122,19 @@ def main() -> int:
             rows.append((engine, label, rtol, wall, err))
             print(f"  measured {engine:8s} {label:22s} rtol {rtol:7.0e}", flush=True)
 
+    # OpenFOAM's libODE solvers (the engine rbcFoam uses per cytosol cell), same grid and references
+    import shutil
+    if shutil.which("checkMesh"):
+        import sys
+        from pathlib import Path
+
+        sys.path.insert(0, str(Path(__file__).resolve().parent))
+        from kinetics_openfoam_work_precision import openfoam_rows
+
+        rows += openfoam_rows(mech, t_out, tetramer, refs, rtols)
+    else:
+        print("  (OpenFOAM not installed: no OpenFOAM rows)")
+
     print()
     print(f"{'engine':8s} {'method':30s} {'rtol':>8s} {'atol':>8s} {'wall (ms)':>10s} {'max |dSO2|':>11s}")
     for engine, label, rtol, wall, err in rows:
