@@ -102,7 +102,7 @@ def _run_simple_foam(case: Path, scene: dict) -> None:
             bar.update(1)
         m = residual.search(line)
         if m:
-            bar.set_postfix_str(f"Ux residual {float(m.group(1)):.2e}")
+            bar.set_postfix_str(f"Ux residual {float(m.group(1)):.2e}", refresh=False)
 
     n_before = len(list((case).glob("log.simpleFoam*")))
     try:
