@@ -72,9 +72,11 @@ def _cmd_doctor(args) -> int:
 
 
 def _cmd_report(args) -> int:
-    from .errors import MissingPhysicsError
+    from .post.report import write_report
 
-    raise MissingPhysicsError("`foamrbc report` is not implemented yet (results and reports issue)")
+    index = write_report([Path(c) for c in args.cases], args.output)
+    print(f"report: {index}")
+    return 0
 
 
 def parser() -> argparse.ArgumentParser:
@@ -109,7 +111,9 @@ def parser() -> argparse.ArgumentParser:
     s.set_defaults(func=_cmd_doctor)
 
     s = sub.add_parser("report", help="figures and renders of one or more cases (HTML)")
-    s.add_argument("cases", nargs="+", metavar="CASE")
+    s.add_argument("cases", nargs="+", metavar="CASE", help="one or more cases (compared on shared axes)")
+    s.add_argument("-o", "--output", type=Path, default=None, metavar="DIR",
+                   help="report folder (default: CASE/report for one case, ./report for several)")
     s.set_defaults(func=_cmd_report)
     return p
 

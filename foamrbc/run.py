@@ -5,7 +5,8 @@ What runs depends on the scene, and only what the scene needs runs:
 * a ``kinetics`` scene (no flow, no species): the hemoglobin kinetics engines;
 * an empty capillary (no cells): stock ``simpleFoam`` as a steady Stokes solve,
   then the plasma-only resistance Δp/Q against Poiseuille's 8μL/(πR⁴);
-* cells: ``rbcFoam`` (not part of this version yet: the run says so and stops).
+* cells: ``rbcFoam`` (:mod:`foamrbc.rbcfoam_run`), which stops cleanly with its
+  reason (finished, mesh quality reached, diverged) and keeps what it computed.
 
 A case that finished is not re-run unless ``--restart`` is given; an
 interrupted steady solve continues from its latest written iteration.
@@ -112,6 +113,25 @@ def _run_simple_foam(case: Path, scene: dict) -> None:
         bar.close()
 
 
+def _run_cells(case: Path, scene: dict, marker: Path) -> None:
+    from .rbcfoam_run import run_rbcfoam
+
+    if scene["physics"]["frame"] == "camera":
+        print(f"{case}: note: the camera frame is not implemented yet; the mesh stays in the lab frame "
+              "(standard ALE) and the run stops when the cells reach the end of the window", file=sys.stderr)
+    outcome = run_rbcfoam(case, scene)
+    if outcome.state == "finished":
+        marker.write_text(f"rbcFoam t = {outcome.time_s}\n")
+        return
+    if outcome.state == "remesh":
+        raise MissingPhysicsError(
+            f"rbcFoam stopped for remeshing at t = {outcome.time_s:.6g} s ({outcome.reason}); remeshing is "
+            "not implemented yet. Everything computed so far is kept in the case and results.h5."
+        )
+    raise FoamrbcError(f"rbcFoam stopped at t = {outcome.time_s:.6g} s: {outcome.reason}. Everything computed "
+                       "so far is kept; `foamrbc run` again resumes from the last written time.")
+
+
 def run_case(case: Path, restart: bool = False) -> None:
     if not (case / "scene.yaml").is_file():
         raise FoamrbcError(f"{case} is not a foamrbc case (no scene.yaml); make one with `foamrbc make-case`")
@@ -134,15 +154,14 @@ def run_case(case: Path, restart: bool = False) -> None:
               f"on-rate factor {summary['on_rate_factor']:.5f}; report {summary['report']}")
         return
 
-    app = application(scene)
-    if app == "rbcFoam":
-        raise MissingPhysicsError(
-            f"scene '{scene['scene']}' has {scene['cells']['count']} red cell(s) and needs rbcFoam, the "
-            "deformable-cell solver, which this version of foamrbc does not have yet. The case's mesh is "
-            "ready: inspect it with `checkMesh` or `foamrbcMeshQuality`."
-        )
     if scene["physics"]["species"]:
-        raise MissingPhysicsError("oxygen transport (physics.species) is not implemented yet")
+        raise MissingPhysicsError(
+            f"scene '{scene['scene']}' transports oxygen (physics.species), which this version of foamrbc "
+            "does not have yet; its mesh is ready (checkMesh, foamrbcMeshQuality can inspect it)"
+        )
+    if application(scene) == "rbcFoam":
+        _run_cells(case, scene, marker)
+        return
     _run_simple_foam(case, scene)
     res = plasma_resistance(case, scene)
     line = f"{case}: Δp = {res['delta_p_Pa']:.6g} Pa, Δp/Q = {res['resistance_Pa_s_m3']:.6g} Pa·s/m³"

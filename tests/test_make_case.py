@@ -48,10 +48,12 @@ def test_run_on_a_scene_without_its_solver_says_what_is_missing(tmp_path, capsys
     assert main(["make-case", "capillary-1", "-o", str(case)]) == 0
     assert main(["make-case", "capillary-1", "-o", str(case)]) == 1, "an existing case is not overwritten"
     assert "--force" in capsys.readouterr().err
-    # rbcFoam is not part of this version yet: the run must say so, not crash or hang
-    assert main(["run", str(case)]) == 1
+    # oxygen transport is not part of this version yet: the run must say so, not crash or hang
+    oxygen = tmp_path / "o2"
+    assert main(["make-case", "oxygen-6.5", "-o", str(oxygen)]) == 0
+    assert main(["run", str(oxygen)]) == 1
     err = capsys.readouterr().err
-    assert "rbcFoam" in err and "mesh is ready" in err
+    assert "physics.species" in err and "mesh is ready" in err
 
 
 def test_rendered_dictionaries_parse_and_carry_the_scene(tmp_path):
