@@ -1,0 +1,292 @@
+"""The report's figures (matplotlib, no pyplot: no display, no global state).
+
+Every figure takes a list of :class:`CaseSeries` and draws all cases on shared
+axes, one colour per case and one line style per red cell. The numbers plotted
+are the :class:`~foamrbc.post.derived.Derived` quantities scaled to readable
+units by the factors below (µm, mm/s, ms, %); each line carries a ``gid``
+``"<case>|<quantity>|cell<k>"`` so that a test can read a figure's data back.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from .derived import Derived, local_radius
+from .reader import Results
+
+#: SI value x factor = plotted value
+TO_UM = 1e6  # m -> µm
+TO_MM_S = 1e3  # m/s -> mm/s
+TO_MS = 1e3  # s -> ms
+TO_US = 1e6  # s -> µs
+TO_PERCENT = 100.0
+
+CELL_STYLES = ["-", "--", ":", "-."]
+FIGSIZE = (7.5, 4.5)
+DPI = 110
+
+
+@dataclass
+class CaseSeries:
+    label: str
+    results: Results
+    derived: Derived
+
+
+def _colour(i: int) -> str:
+    return f"C{i % 10}"
+
+
+def _style(k: int) -> str:
+    return CELL_STYLES[k % len(CELL_STYLES)]
+
+
+def _marker(n: int) -> dict:
+    # A short run is a handful of points: show them
+    return {"marker": "o", "markersize": 2.5} if n < 60 else {}
+
+
+def _cell_label(case: CaseSeries, k: int) -> str:
+    return case.label if case.results.n_cells == 1 else f"{case.label}, cell {k}"
+
+
+def _new_figure(rows: int = 1) -> tuple[Figure, list]:
+    fig = Figure(figsize=(FIGSIZE[0], FIGSIZE[1] * (1 if rows == 1 else 0.7 * rows)), dpi=DPI)
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(rows, 1, sharex=True, squeeze=False)[:, 0]
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+    return fig, list(axes)
+
+
+def _readable_span(ax, relative: float = 0.02) -> None:
+    """No offset notation, and a y-range of at least ±relative/2 of the data's magnitude.
+
+    Without it a quantity that varies in its sixth digit (L/D over a few
+    steps) fills the axis and looks like a large change.
+    """
+    ax.ticklabel_format(axis="y", useOffset=False)
+    values = np.concatenate([line.get_ydata() for line in ax.get_lines() if len(line.get_ydata())] or [[]])
+    values = values[np.isfinite(values)]
+    if values.size == 0:
+        return
+    lo, hi = ax.get_ylim()
+    middle, half = (values.min() + values.max()) / 2, relative / 2 * np.abs(values).max()
+    ax.set_ylim(min(lo, middle - half), max(hi, middle + half))
+
+
+def _finish(fig: Figure, axes: list, title: str) -> Figure:
+    axes[0].set_title(title)
+    handles, labels = [], []
+    for ax in fig.axes:
+        h, lab = ax.get_legend_handles_labels()
+        handles += h
+        labels += lab
+    if handles:
+        axes[0].legend(handles, labels, fontsize="small", loc="best")
+    fig.tight_layout()
+    return fig
+
+
+def figure_position_vs_time(cases: list[CaseSeries]) -> Figure:
+    fig, (ax,) = _new_figure()
+    for i, c in enumerate(cases):
+        d = c.derived
+        for k in range(c.results.n_cells):
+            (line,) = ax.plot(d.time_s * TO_MS, d.cell_position_m[:, k] * TO_UM, _style(k), color=_colour(i),
+                              label=_cell_label(c, k), **_marker(len(d.time_s)))
+            line.set_gid(f"{c.label}|cell_position_m|cell{k}")
+        if d.camera_position_m is not None:
+            (line,) = ax.plot(d.time_s * TO_MS, d.camera_position_m * TO_UM, color=_colour(i), lw=0.8, alpha=0.6,
+                              label=f"{c.label}, camera m_c")
+            line.set_gid(f"{c.label}|camera_position_m|")
+    ax.set_xlabel("time [ms]")
+    ax.set_ylabel("cell centroid x [µm]")
+    return _finish(fig, [ax], "Cell position against time")
+
+
+def figure_velocity_vs_position(cases: list[CaseSeries]) -> Figure:
+    fig, (ax,) = _new_figure()
+    for i, c in enumerate(cases):
+        d = c.derived
+        for k in range(c.results.n_cells):
+            x = d.cell_position_m[:, k] * TO_UM
+            (line,) = ax.plot(x, d.cell_velocity_m_s[:, k] * TO_MM_S, _style(k), color=_colour(i),
+                              label=f"{_cell_label(c, k)}: cell", **_marker(len(x)))
+            line.set_gid(f"{c.label}|cell_velocity_m_s|cell{k}")
+            (line,) = ax.plot(x, d.mean_plasma_velocity_m_s[:, k] * TO_MM_S, _style(k), color=_colour(i), lw=0.9,
+                              alpha=0.5, label=f"{_cell_label(c, k)}: mean plasma Q/(πR²)")
+            line.set_gid(f"{c.label}|mean_plasma_velocity_m_s|cell{k}")
+    ax.set_xlabel("cell centroid x [µm]")
+    ax.set_ylabel("axial velocity [mm/s]")
+    _readable_span(ax)
+    return _finish(fig, [ax], "Cell velocity and mean plasma velocity of the local section")
+
+
+def figure_aspect_ratio_vs_position(cases: list[CaseSeries]) -> Figure:
+    fig, (ax,) = _new_figure()
+    diameter_axis = ax.twinx()
+    x_all = []
+    for i, c in enumerate(cases):
+        d = c.derived
+        for k in range(c.results.n_cells):
+            x = d.cell_position_m[:, k]
+            x_all.append(x)
+            (line,) = ax.plot(x * TO_UM, d.aspect_ratio[:, k], _style(k), color=_colour(i),
+                              label=f"{_cell_label(c, k)}: L/D", **_marker(len(x)))
+            line.set_gid(f"{c.label}|aspect_ratio|cell{k}")
+    # The capillary diameter along the stretch the cells covered, per case (scenes may differ)
+    for i, c in enumerate(cases):
+        x = c.derived.cell_position_m
+        if x.size == 0:
+            continue
+        lo, hi = np.nanmin(x), np.nanmax(x)
+        pad = 0.0 if hi > lo else 0.5e-6  # a single step still shows its diameter
+        grid = np.linspace(lo - pad, hi + pad, 400)
+        (line,) = diameter_axis.plot(grid * TO_UM, 2 * local_radius(c.results.scene, grid) * TO_UM, color=_colour(i),
+                                     lw=3, alpha=0.25, label=f"{c.label}: capillary diameter 2R")
+        line.set_gid(f"{c.label}|capillary_diameter_m|")
+    ax.set_xlabel("cell centroid x [µm]")
+    ax.set_ylabel("aspect ratio L/D [-]")
+    _readable_span(ax)
+    diameter_axis.set_ylabel("capillary diameter 2R(x) [µm]")
+    lo, hi = diameter_axis.get_ylim()
+    diameter_axis.set_ylim(0, hi * 1.1)
+    return _finish(fig, [ax], "Aspect ratio L/D and the local capillary diameter")
+
+
+def figure_resistance_vs_position(cases: list[CaseSeries]) -> Figure:
+    fig, (ax, excess) = _new_figure(2)
+    for i, c in enumerate(cases):
+        d = c.derived
+        x = d.reference_position_m * TO_UM
+        (line,) = ax.plot(x, d.apparent_resistance_Pa_s_m3, "-", color=_colour(i),
+                          label=f"{c.label}: apparent Δp/Q", **_marker(len(x)))
+        line.set_gid(f"{c.label}|apparent_resistance_Pa_s_m3|")
+        (line,) = ax.plot(x, d.poiseuille_resistance_Pa_s_m3, "--", color=_colour(i), lw=0.9,
+                          label=f"{c.label}: plasma-only Poiseuille, same window")
+        line.set_gid(f"{c.label}|poiseuille_resistance_Pa_s_m3|")
+        (line,) = excess.plot(x, d.relative_excess_resistance * TO_PERCENT, "-", color=_colour(i),
+                              **_marker(len(x)))
+        line.set_gid(f"{c.label}|relative_excess_resistance|")
+    ax.set_ylabel("resistance [Pa·s/m³]")
+    _readable_span(ax)
+    excess.axhline(0, color="k", lw=0.6)
+    excess.set_ylabel("excess over Poiseuille [%]")
+    excess.set_xlabel("mean cell position x [µm]" if not any(c.derived.camera_position_m is not None for c in cases)
+                      else "camera position m_c [µm]")
+    return _finish(fig, [ax, excess], "Apparent resistance of the window")
+
+
+def figure_mesh_quality_vs_position(cases: list[CaseSeries]) -> Figure:
+    fig, (ortho, skew) = _new_figure(2)
+    limits = {}
+    for i, c in enumerate(cases):
+        d = c.derived
+        x = d.reference_position_m * TO_UM
+        (line,) = ortho.plot(x, d.max_non_orthogonality_deg, color=_colour(i), label=c.label, **_marker(len(x)))
+        line.set_gid(f"{c.label}|max_non_orthogonality_deg|")
+        (line,) = skew.plot(x, d.max_skewness, color=_colour(i), **_marker(len(x)))
+        line.set_gid(f"{c.label}|max_skewness|")
+        quality = c.results.scene.get("quality", {})
+        limits.setdefault("ortho", quality.get("max_non_orthogonality_deg"))
+        limits.setdefault("skew", quality.get("max_skewness"))
+    # The remeshing thresholds, when the scenes agree on them (else per case would clutter)
+    if limits.get("ortho") is not None:
+        ortho.axhline(limits["ortho"], color="k", ls=":", lw=0.8, label="remesh threshold")
+    if limits.get("skew") is not None:
+        skew.axhline(limits["skew"], color="k", ls=":", lw=0.8)
+    ortho.set_ylabel("max non-orthogonality [°]")
+    skew.set_ylabel("max skewness [-]")
+    skew.set_xlabel("mean cell position x [µm]" if not any(c.derived.camera_position_m is not None for c in cases)
+                    else "camera position m_c [µm]")
+    return _finish(fig, [ortho, skew], "Mesh quality against position")
+
+
+def figure_volume_area_drift(cases: list[CaseSeries]) -> Figure:
+    fig, (vol, area) = _new_figure(2)
+    for i, c in enumerate(cases):
+        d = c.derived
+        t = d.time_s * TO_MS
+        for k in range(c.results.n_cells):
+            (line,) = vol.plot(t, d.volume_drift[:, k] * TO_PERCENT, _style(k), color=_colour(i),
+                               label=_cell_label(c, k), **_marker(len(t)))
+            line.set_gid(f"{c.label}|volume_drift|cell{k}")
+            (line,) = area.plot(t, d.area_drift[:, k] * TO_PERCENT, _style(k), color=_colour(i), **_marker(len(t)))
+            line.set_gid(f"{c.label}|area_drift|cell{k}")
+    vol.set_ylabel("volume V/V₀ − 1 [%]")
+    area.set_ylabel("area A/A₀ − 1 [%]")
+    area.set_xlabel("time [ms]")
+    return _finish(fig, [vol, area], "Cell volume and membrane area drift (from the first step)")
+
+
+def figure_solver_steps(cases: list[CaseSeries]) -> Figure:
+    fig, (outer, dt) = _new_figure(2)
+    for i, c in enumerate(cases):
+        t = c.results.time_s * TO_MS
+        (line,) = outer.plot(t, c.results.steps["outer_iterations"], color=_colour(i), label=c.label,
+                             **_marker(len(t)))
+        line.set_gid(f"{c.label}|outer_iterations|")
+        (line,) = dt.plot(t, c.results.steps["dt_s"] * TO_US, color=_colour(i), **_marker(len(t)))
+        line.set_gid(f"{c.label}|dt_s|")
+        for t_event, _reason in c.results.remesh_events:
+            for ax in (outer, dt):
+                ax.axvline(t_event * TO_MS, color=_colour(i), ls=":", lw=0.8)
+    outer.set_ylabel("outer iterations")
+    dt.set_ylabel("time step [µs]")
+    dt.set_yscale("log")
+    dt.set_xlabel("time [ms] (dotted: remesh events)")
+    return _finish(fig, [outer, dt], "Solver: outer iterations and time step")
+
+
+def figure_oxygen_saturation_vs_position(cases: list[CaseSeries]) -> Figure:
+    fig, (ax,) = _new_figure()
+    for i, c in enumerate(cases):
+        d = c.derived
+        if d.oxygen_saturation is None:
+            continue
+        for k in range(c.results.n_cells):
+            (line,) = ax.plot(d.cell_position_m[:, k] * TO_UM, d.oxygen_saturation[:, k] * TO_PERCENT, _style(k),
+                              color=_colour(i), label=_cell_label(c, k), **_marker(len(d.time_s)))
+            line.set_gid(f"{c.label}|oxygen_saturation|cell{k}")
+    ax.set_xlabel("cell centroid x [µm]")
+    ax.set_ylabel("SO₂ [%]")
+    return _finish(fig, [ax], "Hemoglobin oxygen saturation against position")
+
+
+@dataclass(frozen=True)
+class FigureSpec:
+    name: str  # PNG file stem
+    caption: str
+    make: Callable[[list[CaseSeries]], Figure]
+    applies: Callable[[list[CaseSeries]], bool] = lambda cases: True
+
+
+FIGURES = [
+    FigureSpec("position_vs_time", "Axial centroid of each cell against time.", figure_position_vs_time),
+    FigureSpec("velocity_vs_position", "Cell velocity (volume mean of membrane and cytosol) and the mean plasma "
+               "velocity Q/(πR²) of the section at the cell, against position.", figure_velocity_vs_position),
+    FigureSpec("aspect_ratio_vs_position", "Aspect ratio L/D against position; the local capillary diameter "
+               "on the right axis.", figure_aspect_ratio_vs_position),
+    FigureSpec("resistance_vs_position", "Apparent resistance Δp/Q of the meshed window and the plasma-only "
+               "Poiseuille resistance ∫8μ/(πR⁴)dx of the same window; below, the excess in %.",
+               figure_resistance_vs_position),
+    FigureSpec("mesh_quality_vs_position", "Worst face non-orthogonality and skewness after each step, with the "
+               "remeshing thresholds of the scene.", figure_mesh_quality_vs_position),
+    FigureSpec("volume_area_drift", "Drift of cell volume and outer membrane area from the first recorded step "
+               "(the cytosol and the membrane are incompressible: ideally zero).", figure_volume_area_drift),
+    FigureSpec("solver_steps", "Outer iterations and time step of each step.", figure_solver_steps),
+    FigureSpec("oxygen_saturation_vs_position", "SO₂ of each cell against position.",
+               figure_oxygen_saturation_vs_position, lambda cases: any(c.results.has_oxygen for c in cases)),
+]
+
+
+def save_figure(fig: Figure, path: Path) -> Path:
+    fig.savefig(path, dpi=DPI)
+    return path

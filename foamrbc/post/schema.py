@@ -1,0 +1,80 @@
+"""The layout of ``CASE/results.h5``: group names, units and meanings of the series.
+
+One place says what every dataset is, so the writer, the reader and
+``docs/results.md`` agree. Series are named as rbcFoam's ``steps.csv`` columns
+(the unit is the name's suffix: ``time_s``, ``p_inlet_Pa``, ``centroid_x_m``);
+each dataset also carries ``units`` and ``description`` attributes.
+"""
+
+from __future__ import annotations
+
+import re
+
+SCHEMA = "foamrbc-results"
+SCHEMA_VERSION = 1
+RESULTS_FILE = "results.h5"
+
+STEPS = "steps"  # case-level series, one value per completed step: (N,)
+CELLS = "steps/cells"  # per red cell series: (N, K), column k is cell k
+PROFILES = "profiles"  # membrane meridian profiles at output times
+REMESH_EVENTS = "remesh_events"
+VERSIONS = "versions"
+SCENE = "scene"
+RUN_STATUS = "run_status"
+
+#: per-cell columns in steps.csv and in rows given to the writer: NAME_k, k = 0, 1, ...
+PER_CELL = re.compile(r"^(?P<name>.+)_(?P<cell>\d+)$")
+
+#: suffix -> unit, longest first (``_m3_s`` before ``_s``)
+_UNIT_SUFFIXES = [
+    ("_Pa_s_m3", "Pa s m^-3"),
+    ("_m3_s", "m^3 s^-1"),
+    ("_m_s", "m s^-1"),
+    ("_m3", "m^3"),
+    ("_m2", "m^2"),
+    ("_deg", "deg"),
+    ("_Pa", "Pa"),
+    ("_s", "s"),
+    ("_m", "m"),
+]
+
+DESCRIPTIONS = {
+    "time_s": "simulated time at the end of the step",
+    "dt_s": "time step",
+    "p_inlet_Pa": "area-mean pressure on the inlet",
+    "p_outlet_Pa": "area-mean pressure on the outlet",
+    "flow_rate_m3_s": "flow rate through the outlet",
+    "resistance_Pa_s_m3": "apparent resistance (p_inlet - p_outlet)/Q of the meshed window, as rbcFoam computed it",
+    "max_non_orthogonality_deg": "largest face non-orthogonality over internal faces, after the mesh moved",
+    "max_skewness": "largest face skewness, after the mesh moved",
+    "outer_iterations": "outer (elastic stress / Stokes) iterations of the step",
+    "velocity_change": "last outer iteration's max|du| / (max|u| + velocityScale)",
+    "pressure_residual": "initial residual of the last pressure solve",
+    "wall_time_s": "wall-clock time since the solver (re)started",
+    "camera_position_m": "camera position m_c (lab frame)",
+    "camera_velocity_m_s": "camera velocity U_c = dm_c/dt",
+    "centroid_x_m": "volume-weighted axial centroid of membrane_k + cytosol_k",
+    "velocity_x_m_s": "volume-weighted mean axial velocity of membrane_k + cytosol_k",
+    "length_m": "axial extent L of the membrane",
+    "diameter_m": "D = 2 max r of the membrane",
+    "aspect_ratio": "L/D",
+    "volume_m3": "volume of membrane_k + cytosol_k (full revolution)",
+    "area_m2": "outer membrane area (full revolution)",
+    "oxygen_saturation": "SO2: volume-averaged hemoglobin oxygen saturation of the cytosol",
+}
+
+
+def units_of(name: str) -> str:
+    """SI unit of a series from its name's suffix; '1' for a dimensionless one."""
+    for suffix, unit in _UNIT_SUFFIXES:
+        if name.endswith(suffix):
+            return unit
+    return "1"
+
+
+def split_column(column: str) -> tuple[str, int | None]:
+    """('centroid_x_m', 0) for 'centroid_x_m_0'; ('time_s', None) for a case-level column."""
+    m = PER_CELL.match(column)
+    if m:
+        return m.group("name"), int(m.group("cell"))
+    return column, None
