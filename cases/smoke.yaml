@@ -16,6 +16,7 @@ mesh:
   upstream_margin_um: 5
   downstream_margin_um: 5
 time:
-  end_s: 0.005
-  dt_s: 0.001
-  write_interval_s: 0.005
+  end_s: 0.0002
+  dt_s: 0.0001
+  max_dt_s: 0.0001
+  write_interval_s: 0.0002

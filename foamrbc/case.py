@@ -111,7 +111,7 @@ def _template_values(scene: dict, polymesh_dir: Path) -> dict:
         "adjust_time_step": "yes" if t["adaptive"] else "no",
         "max_delta_t": t["max_dt_s"],
         "min_delta_t": t["dt_s"] / 1024,
-        "n_outer": 200,
+        "n_outer": 100,
         "outer_tolerance": 1e-6,
         "velocity_scale": f"{_velocity_scale(scene):.6g}",
         "max_non_orth": scene["quality"]["max_non_orthogonality_deg"],

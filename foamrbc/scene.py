@@ -115,8 +115,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
     },
     "time": {
         "end_s": _positive("simulated time at which the run stops [s]", 2.0),
-        "dt_s": _positive("initial time step [s]", 1.0e-3),
-        "max_dt_s": _positive("largest time step of the adaptive stepping [s]", 5.0e-3),
+        "dt_s": _positive("initial time step [s] (1e-4 s is stable on the smoke case)", 1.0e-4),
+        "max_dt_s": _positive("largest time step of the adaptive stepping [s]", 1.0e-3),
         "write_interval_s": _positive("interval between written fields [s]", 0.05),
         "adaptive": Key(True, bool, "grow the step when outer iterations are few, cut and retry on failure"),
     },

@@ -22,3 +22,15 @@ const bool adaptive = runTime.controlDict().getOrDefault<bool>("adjustTimeStep",
 const scalar maxDeltaT = runTime.controlDict().getOrDefault<scalar>("maxDeltaT", GREAT);
 const scalar minDeltaT = runTime.controlDict().getOrDefault<scalar>("minDeltaT", 1e-9);
 const label growBelow = runTime.controlDict().getOrDefault<label>("growBelowIterations", 10);
+
+// SIMPLEC: 1/(A/alpha - H1) ~ rAU/(1 - alpha) for Stokes. With alpha near 1 the
+// Rhie-Chow coefficient grows so large that the elastic outer iteration
+// diverges (pressure checkerboard + tangential slip at the membrane's outer
+// surface); alpha ~ 0.7 is stable
+if (consistent && mesh.relaxEquation("U") && mesh.equationRelaxationFactor("U") > 0.8)
+{
+    WarningInFunction
+        << "RBC.consistent yes with U relaxation " << mesh.equationRelaxationFactor("U")
+        << " > 0.8: the elastic outer iterations diverge for stiff membranes; use about 0.7"
+        << endl;
+}

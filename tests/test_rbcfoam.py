@@ -1,0 +1,81 @@
+"""rbcFoam end to end on the smoke scene, and its refusals of bad case files.
+
+The verification cases of the rbcFoam issue (balanced forces, Yeoh shell inflation, relaxation,
+straight-capillary parachute) are not here yet: see docs/rbcFoam.md, "Status".
+"""
+
+from __future__ import annotations
+
+import csv
+import re
+import shutil
+
+import pytest
+
+from foamrbc.case import make_case
+from foamrbc.cli import main
+from foamrbc.errors import OpenFOAMError
+from foamrbc.foam import build, run_program
+from foamrbc.foam.build import built_env
+from foamrbc.scene import load_scene
+
+pytestmark = [pytest.mark.openfoam, pytest.mark.build,
+              pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
+
+
+def test_smoke_scene_runs_and_writes_its_records(tmp_path, capsys):
+    case = tmp_path / "smoke"
+    assert main(["make-case", "smoke", "-o", str(case)]) == 0
+    assert main(["run", str(case)]) == 0, capsys.readouterr().err
+    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
+        rows = list(csv.DictReader(f))
+    scene = load_scene(case / "scene.yaml")
+    expected_steps = round(scene["time"]["end_s"] / scene["time"]["dt_s"])
+    assert len(rows) == expected_steps
+    for row in rows:
+        assert all(v not in ("nan", "inf", "-nan") for v in row.values())
+        assert int(float(row["outer_iterations"])) >= 2
+    # the cell is carried downstream by the flow, faster than nothing and slower than the axis velocity
+    assert float(rows[-1]["centroid_x_m_0"]) > float(rows[0]["centroid_x_m_0"]) > 0
+    from foamrbc.post import load
+
+    results = load(case)
+    assert results.n_steps == len(rows)
+    # a finished case is not re-run
+    assert main(["run", str(case)]) == 0
+    assert "already finished" in capsys.readouterr().out
+
+
+@pytest.fixture(scope="module")
+def smoke_case(tmp_path_factory):
+    build(progress=lambda *_: None)
+    case = tmp_path_factory.mktemp("bad") / "template"
+    make_case(load_scene("smoke"), case, progress=lambda *_: None)
+    return case
+
+
+def _broken(smoke_case, tmp_path, file, pattern, replacement):
+    case = tmp_path / "case"
+    shutil.copytree(smoke_case, case)
+    path = case / file
+    text, n = re.subn(pattern, replacement, path.read_text(), flags=re.M)
+    assert n == 1, f"{pattern!r} not found in {file}"
+    path.write_text(text)
+    return case
+
+
+@pytest.mark.parametrize(
+    "file, pattern, replacement, named",
+    [
+        ("constant/membraneProperties", r"^\s*G0\s+[^;]+;", "    G0 -56.5;", "'G0' = -56.5"),
+        ("constant/membraneProperties", r"^\s*C\s+[^;]+;", "", "needs the entry 'C'"),
+        ("constant/membraneProperties", r"^\s*type\s+yeoh;", "    type yoeh;", "yoeh"),
+        ("constant/membraneProperties", r"^nCells\s+1;", "nCells 2;", "membrane_1"),
+        ("constant/transportProperties", r"cytosol\s*\{\s*mu [^;]+;", "cytosol  { mu -1;", "cytosol.mu"),
+    ],
+)
+def test_bad_case_file_fails_naming_the_entry(smoke_case, tmp_path, file, pattern, replacement, named):
+    case = _broken(smoke_case, tmp_path, file, pattern, replacement)
+    with pytest.raises(OpenFOAMError) as info:
+        run_program("rbcFoam", case, env=built_env())
+    assert named in info.value.foam_message
