@@ -114,6 +114,27 @@ surfaceScalarField phiForce
 
 mesh.setFluxRequired(p.name());
 
+// Volume of each red cell (membrane + cytosol) on the initial mesh, kept in
+// constant/ so that a restarted run conserves the same volume
+scalarIOList initialVolumes
+(
+    IOobject
+    (
+        "redCellVolumes0", runTime.constant(), mesh,
+        IOobject::READ_IF_PRESENT, IOobject::NO_WRITE
+    ),
+    scalarList()
+);
+if (initialVolumes.size() != solid.nRedCells())
+{
+    initialVolumes.setSize(solid.nRedCells());
+    for (label k = 0; k < solid.nRedCells(); ++k)
+    {
+        initialVolumes[k] = measures.cellVolume(k);
+    }
+    initialVolumes.write();
+}
+
 label pRefCell = 0;
 scalar pRefValue = 0;
 setRefCell(p, mesh.solutionDict().subDict("RBC"), pRefCell, pRefValue);

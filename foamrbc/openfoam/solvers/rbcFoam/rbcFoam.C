@@ -30,6 +30,7 @@ Description
 #include "volPointInterpolation.H"
 #include "unitConversion.H"
 #include "OFstream.H"
+#include "scalarIOList.H"
 
 using namespace Foam;
 
@@ -219,6 +220,26 @@ int main(int argc, char *argv[])
                 motion.advanceMembrane(points0, pointU, runTime.deltaTValue())
             );
             mesh.movePoints(motion.newPoints(positions));
+        }
+
+        // Moving points with interpolated velocities does not conserve the
+        // enclosed volume exactly (a drift of ~0.04 % per step on the smoke
+        // case); restore it by a dilation about each cell's centroid and
+        // record the correction, so its size stays visible
+        info.volumeCorrection = scalarList(solid.nRedCells(), Zero);
+        if (conserveVolume && solid.nRedCells())
+        {
+            pointField corrected(mesh.points());
+            for (label k = 0; k < solid.nRedCells(); ++k)
+            {
+                const scalar ratio = initialVolumes[k]/measures.cellVolume(k);
+                motion.dilate
+                (
+                    corrected, solid.redCellPoints(k), measures.cellCentroid(k), Foam::cbrt(ratio)
+                );
+                info.volumeCorrection[k] = ratio - 1;
+            }
+            mesh.movePoints(corrected);
         }
 
         const scalarField cosOrtho

@@ -15,6 +15,7 @@ const label nPressureCorr = rbcDict.getOrDefault<label>("nCorrectors", 1);
 // iteration on the positions (stabler, more iterations); it does not change
 // the converged solution
 const scalar elasticViscosityFactor = rbcDict.getOrDefault<scalar>("elasticViscosityFactor", 1.0);
+const bool conserveVolume = rbcDict.getOrDefault<bool>("conserveVolume", true);
 const bool forceInCells = rbcDict.getOrDefault<bool>("forceInCells", false);
 const bool consistent = rbcDict.getOrDefault<bool>("consistent", false);
 

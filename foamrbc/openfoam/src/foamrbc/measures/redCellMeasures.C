@@ -55,7 +55,7 @@ Foam::redCellMeasures::redCellMeasures
         const word s("_" + Foam::name(k));
         os  << ",centroid_x_m" << s << ",velocity_x_m_s" << s << ",length_m" << s
             << ",diameter_m" << s << ",aspect_ratio" << s << ",volume_m3" << s
-            << ",area_m2" << s;
+            << ",area_m2" << s << ",volume_correction" << s;
     }
     os  << nl;
     for (const string& line : kept) os << line.c_str() << nl;
@@ -81,6 +81,21 @@ Foam::scalar Foam::redCellMeasures::cellVolume(label k) const
     for (const label c : solid_.membraneCells(k)) v += mesh_.V()[c];
     for (const label c : solid_.cytosolCells(k)) v += mesh_.V()[c];
     return revolution_*v;
+}
+
+
+Foam::scalar Foam::redCellMeasures::cellCentroid(label k) const
+{
+    scalar v = 0, xv = 0;
+    for (const labelList* cells : {&solid_.membraneCells(k), &solid_.cytosolCells(k)})
+    {
+        for (const label c : *cells)
+        {
+            v += mesh_.V()[c];
+            xv += mesh_.V()[c]*mesh_.C()[c].x();
+        }
+    }
+    return xv/max(v, VSMALL);
 }
 
 
@@ -131,7 +146,8 @@ void Foam::redCellMeasures::write
         const scalar L = xMax - xMin, D = 2*rMax;
         os  << ',' << xMoment/vol << ',' << uMoment/vol << ',' << L << ',' << D
             << ',' << L/max(D, VSMALL) << ',' << revolution_*vol << ','
-            << revolution_*area;
+            << revolution_*area << ','
+            << (k < info.volumeCorrection.size() ? info.volumeCorrection[k] : 0);
     }
     os  << nl;
     os.flush();

@@ -32,6 +32,8 @@ struct stepInfo
     scalar maxSkewness = 0;
     scalar flowRate = 0;
     scalar wallTime = 0;
+    //- Relative volume restored per red cell this step (s^3 - 1)
+    scalarList volumeCorrection;
 };
 
 class redCellMeasures
@@ -53,6 +55,9 @@ public:
 
     //- Volume of red cell k (membrane + cytosol) [m^3]
     scalar cellVolume(label k) const;
+
+    //- Axial centroid of red cell k [m]
+    scalar cellCentroid(label k) const;
 
     void write
     (

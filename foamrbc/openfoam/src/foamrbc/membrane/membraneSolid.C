@@ -76,6 +76,7 @@ void Foam::membraneSolid::findZones()
     membraneCells_.setSize(nRed);
     cytosolCells_.setSize(nRed);
     outerFaces_.setSize(nRed);
+    redCellPoints_.setSize(nRed);
 
     const label plasmaZone = zones.findZoneID("plasma");
     if (plasmaZone < 0)
@@ -125,6 +126,16 @@ void Foam::membraneSolid::findZones()
             }
         }
         outerFaces_[k].transfer(outer);
+
+        bitSet inCell(mesh_.nPoints());
+        for (const label zonei : {mz, cz})
+        {
+            for (const label celli : zones[zonei])
+            {
+                inCell.set(mesh_.cellPoints()[celli]);
+            }
+        }
+        redCellPoints_[k] = inCell.toc();
     }
 }
 

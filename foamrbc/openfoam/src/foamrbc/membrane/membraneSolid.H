@@ -50,6 +50,9 @@ class membraneSolid
     //- Faces between membrane_k and plasma (the cell's outer surface)
     List<labelList> outerFaces_;
 
+    //- Points of membrane_k and cytosol_k
+    List<labelList> redCellPoints_;
+
     //- Reference positions of all points (used at membrane points)
     pointField referencePoints_;
 
@@ -65,6 +68,7 @@ public:
     const labelList& membraneCells(label k) const { return membraneCells_[k]; }
     const labelList& cytosolCells(label k) const { return cytosolCells_[k]; }
     const labelList& outerFaces(label k) const { return outerFaces_[k]; }
+    const labelList& redCellPoints(label k) const { return redCellPoints_[k]; }
     const bitSet& isMembraneCell() const { return isMembraneCell_; }
     const bitSet& isMembranePoint() const { return isMembranePoint_; }
     const pointField& referencePoints() const { return referencePoints_; }

@@ -143,6 +143,22 @@ Foam::tmp<Foam::pointField> Foam::membraneMeshMotion::advanceMembrane
 }
 
 
+void Foam::membraneMeshMotion::dilate
+(
+    pointField& x,
+    const labelList& cellPoints,
+    scalar xc,
+    scalar s
+) const
+{
+    for (const label pointi : cellPoints)
+    {
+        const vector2D m(meridian(x[pointi]));
+        x[pointi] = onWedge(pointi, xc + s*(m.x() - xc), onAxis_.test(pointi) ? 0 : s*m.y());
+    }
+}
+
+
 Foam::tmp<Foam::pointField> Foam::membraneMeshMotion::newPoints
 (
     const pointField& membranePositions

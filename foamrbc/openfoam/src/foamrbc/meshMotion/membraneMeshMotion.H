@@ -74,6 +74,11 @@ public:
         scalar dt
     ) const;
 
+    //- Dilate the points of one red cell about its axial centroid xc by s
+    //  in meridian coordinates (x - xc and r scale by s): restores the
+    //  enclosed volume by s^3 without moving the cell or changing its shape
+    void dilate(pointField& x, const labelList& cellPoints, scalar xc, scalar s) const;
+
     //- New mesh points for the given membrane point positions
     tmp<pointField> newPoints(const pointField& membranePositions);
 };
