@@ -2,7 +2,7 @@
 # foamrbc set-up: OpenFOAM (Debian's package), a Python virtual environment in .venv,
 # foamrbc's compiled OpenFOAM code; then either the default scene end to end or the tests.
 #
-#   bash setup.sh            install, then make and run the default scene (runs/poiseuille)
+#   bash setup.sh            install, then make, run and report the default scene (runs/smoke)
 #   bash setup.sh --test     install, then run the test suite (what CI runs)
 #   bash setup.sh --no-run   install only
 #
@@ -19,7 +19,7 @@ case "${1:-}" in
   *) echo "setup.sh: unknown option '$1' (try --help)" >&2; exit 2 ;;
 esac
 
-DEFAULT_SCENE=poiseuille
+DEFAULT_SCENE=smoke
 # OpenFOAM itself; the libraries gmsh's and VTK's wheels load; tar/bzip2 for the source headers
 APT_PACKAGES="openfoam libopenfoam dpkg-dev bzip2 libgl1 libglu1-mesa libxrender1 libxcursor1 libxft2 libxinerama1 libosmesa6"
 
@@ -73,5 +73,6 @@ case "$mode" in
     step "default scene: $DEFAULT_SCENE"
     .venv/bin/foamrbc make-case "$DEFAULT_SCENE" -o "runs/$DEFAULT_SCENE" --force
     .venv/bin/foamrbc run "runs/$DEFAULT_SCENE"
+    .venv/bin/foamrbc report "runs/$DEFAULT_SCENE"
     ;;
 esac
