@@ -17,4 +17,4 @@ fvVectorMatrix& UEqn = tUEqn.ref();
 
 UEqn.relax();
 
-solve(UEqn == (forceInCells ? fElastic - reconstructFlux(fvc::snGrad(p)*mesh.magSf()) : reconstructFlux(phiForce - fvc::snGrad(p)*mesh.magSf())));
+solve(UEqn == reconstructFlux(phiForce - fvc::snGrad(p)*mesh.magSf()));

@@ -31,6 +31,6 @@
 
     p.relax(pressureRelax);
 
-    U = HbyA + rAtU*(forceInCells ? fElastic - reconstructFlux(fvc::snGrad(p)*mesh.magSf()) : reconstructFlux(phiForce - fvc::snGrad(p)*mesh.magSf()));
+    U = HbyA + rAtU*reconstructFlux(phiForce - fvc::snGrad(p)*mesh.magSf());
     U.correctBoundaryConditions();
 }

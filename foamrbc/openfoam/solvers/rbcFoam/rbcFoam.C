@@ -152,13 +152,6 @@ int main(int argc, char *argv[])
                 gMax(mag(U.primitiveField() - Uprev.primitiveField())())
                /(gMax(mag(U.primitiveField())()) + velocityScale);
             info.velocityChange = change;
-            if (debugOuter && outer == 12)
-            {
-                const label worst = findMax(mag(U.primitiveField())());
-                Info<< "    worst cell " << worst << " at " << mesh.C()[worst]
-                    << " membrane " << solid.isMembraneCell().test(worst)
-                    << " U " << U[worst] << " tau " << tau[worst] << endl;
-            }
             if (debugOuter)
             {
                 Info<< "    outer " << outer << ": max|U| " << gMax(mag(U.primitiveField())())

@@ -16,7 +16,6 @@ const label nPressureCorr = rbcDict.getOrDefault<label>("nCorrectors", 1);
 // the converged solution
 const scalar elasticViscosityFactor = rbcDict.getOrDefault<scalar>("elasticViscosityFactor", 1.0);
 const bool conserveVolume = rbcDict.getOrDefault<bool>("conserveVolume", true);
-const bool forceInCells = rbcDict.getOrDefault<bool>("forceInCells", false);
 const bool consistent = rbcDict.getOrDefault<bool>("consistent", false);
 
 const bool adaptive = runTime.controlDict().getOrDefault<bool>("adjustTimeStep", true);

@@ -1,5 +1,24 @@
 #include "membraneSolid.H"
 
+Foam::tmp<Foam::pointField> Foam::membraneSolid::initialPoints(const fvMesh& mesh)
+{
+    const pointIOField points
+    (
+        IOobject
+        (
+            "points",
+            mesh.time().constant(),
+            polyMesh::meshSubDir,
+            mesh,
+            IOobject::MUST_READ,
+            IOobject::NO_WRITE,
+            false
+        )
+    );
+    return tmp<pointField>(new pointField(points));
+}
+
+
 Foam::membraneSolid::membraneSolid(const fvMesh& mesh)
 :
     mesh_(mesh),
@@ -39,19 +58,7 @@ Foam::membraneSolid::membraneSolid(const fvMesh& mesh)
     }
     else
     {
-        referencePoints_ = pointIOField
-        (
-            IOobject
-            (
-                "points",
-                mesh.time().constant(),
-                polyMesh::meshSubDir,
-                mesh,
-                IOobject::MUST_READ,
-                IOobject::NO_WRITE,
-                false
-            )
-        );
+        referencePoints_ = initialPoints(mesh);
         write();
     }
     if (referencePoints_.size() != mesh.nPoints())
@@ -165,39 +172,6 @@ Foam::tensor Foam::membraneSolid::deformationGradient
         xX += dx*dX;
     }
     return xX & inv(XX);
-}
-
-
-Foam::label Foam::membraneSolid::stress
-(
-    const pointField& x,
-    volSymmTensorField& tau,
-    volScalarField& secantModulus
-) const
-{
-    tau.primitiveFieldRef() = Zero;
-    secantModulus.primitiveFieldRef() = 0;
-    label nInverted = 0;
-    for (const labelList& cells : membraneCells_)
-    {
-        for (const label celli : cells)
-        {
-            const tensor F(deformationGradient(celli, x));
-            // An inverted or crushed cell has no meaningful stress: report it
-            // so the step is retried with a smaller time step
-            if (det(F) < 0.2)
-            {
-                ++nInverted;
-                continue;
-            }
-            tau[celli] = law_->stress(F);
-            secantModulus[celli] =
-                law_->secantShearModulus(mechanicalLaw::isochoricI1(F));
-        }
-    }
-    tau.correctBoundaryConditions();
-    secantModulus.correctBoundaryConditions();
-    return returnReduce(nInverted, sumOp<label>());
 }
 
 

@@ -62,6 +62,10 @@ public:
 
     membraneSolid(const fvMesh& mesh);
 
+    //- The initial mesh (constant/polyMesh/points), whatever time the run
+    //  starts from
+    static tmp<pointField> initialPoints(const fvMesh& mesh);
+
     label nRedCells() const { return membraneCells_.size(); }
     const mechanicalLaw& law() const { return law_(); }
     const dictionary& dict() const { return dict_; }
@@ -76,16 +80,6 @@ public:
     //- Least-squares deformation gradient of a membrane cell for the
     //  point positions x
     tensor deformationGradient(label celli, const pointField& x) const;
-
-    //- Elastic extra stress in membrane cells (zero elsewhere) and the
-    //  secant shear modulus 2 W1 there, for point positions x; returns the
-    //  number of membrane cells too deformed to evaluate (det F < 0.2)
-    label stress
-    (
-        const pointField& x,
-        volSymmTensorField& tau,
-        volScalarField& secantModulus
-    ) const;
 
     //- Deformation gradient of every membrane cell (identity elsewhere) for
     //  the point positions x

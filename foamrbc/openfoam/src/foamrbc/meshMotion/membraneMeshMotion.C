@@ -14,19 +14,7 @@ Foam::membraneMeshMotion::membraneMeshMotion
 :
     mesh_(mesh),
     solid_(solid),
-    points0_
-    (
-        IOobject
-        (
-            "points",
-            mesh.time().constant(),
-            polyMesh::meshSubDir,
-            mesh,
-            IOobject::MUST_READ,
-            IOobject::NO_WRITE,
-            false
-        )
-    ),
+    points0_(membraneSolid::initialPoints(mesh)),
     radialDir_(mesh.nPoints(), Zero),
     onAxis_(mesh.nPoints()),
     onWall_(mesh.nPoints()),

@@ -34,7 +34,7 @@ class membraneMeshMotion
     const membraneSolid& solid_;
 
     //- The initial mesh (constant/polyMesh/points)
-    pointIOField points0_;
+    pointField points0_;
 
     //- Unit radial direction of every point in the y-z plane (0 on the axis)
     vectorField radialDir_;
