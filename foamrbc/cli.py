@@ -74,7 +74,8 @@ def _cmd_doctor(args) -> int:
 def _cmd_report(args) -> int:
     from .post.report import write_report
 
-    index = write_report([Path(c) for c in args.cases], args.output)
+    positions = [x * 1e-6 for x in args.at] if args.at else None
+    index = write_report([Path(c) for c in args.cases], args.output, positions_m=positions)
     print(f"report: {index}")
     return 0
 
@@ -114,6 +115,8 @@ def parser() -> argparse.ArgumentParser:
     s.add_argument("cases", nargs="+", metavar="CASE", help="one or more cases (compared on shared axes)")
     s.add_argument("-o", "--output", type=Path, default=None, metavar="DIR",
                    help="report folder (default: CASE/report for one case, ./report for several)")
+    s.add_argument("--at", type=float, nargs="+", metavar="X_UM",
+                   help="cell positions [um] near which to render (default: first, middle, last output)")
     s.set_defaults(func=_cmd_report)
     return p
 

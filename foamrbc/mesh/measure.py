@@ -64,7 +64,8 @@ def _read_labels(path: Path) -> np.ndarray:
     return labels
 
 
-def _read_points(path: Path) -> np.ndarray:
+def read_points(path: Path) -> np.ndarray:
+    """Points of a polyMesh ``points`` file (also a moved mesh's ``TIME/polyMesh/points``)."""
     n, body = _list_body(_strip(path.read_text()))
     values = np.array(body.replace("(", " ").replace(")", " ").split(), dtype=float)
     if values.size != 3 * n:
@@ -117,7 +118,7 @@ def read_polymesh(polymesh_dir) -> PolyMesh:
     d = Path(polymesh_dir)
     sizes, flat = _read_faces(d / "faces")
     return PolyMesh(
-        points=_read_points(d / "points"),
+        points=read_points(d / "points"),
         face_sizes=sizes,
         face_points=flat,
         owner=_read_labels(d / "owner"),

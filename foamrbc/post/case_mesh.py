@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..mesh.measure import PolyMesh, _read_points, read_polymesh
+from ..mesh.measure import PolyMesh, read_points, read_polymesh
 
 
 def time_dirs(case_dir: Path | str) -> list[tuple[float, Path]]:
@@ -42,7 +42,7 @@ def mesh_at(case_dir: Path | str, time_dir: Path | None, constant: PolyMesh | No
         return read_polymesh(own)
     base = constant if constant is not None else read_polymesh(case_dir / "constant" / "polyMesh")
     if own is not None and (own / "points").is_file():
-        points = _read_points(own / "points")
+        points = read_points(own / "points")
         if points.shape != base.points.shape:
             raise ValueError(f"{own / 'points'}: {len(points)} points, the mesh has {len(base.points)}")
         return replace(base, points=points)
