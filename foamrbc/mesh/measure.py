@@ -225,18 +225,23 @@ def cell_volume(polymesh_dir, k: int) -> float:
         raise ValueError(f"no zones membrane_{k}/cytosol_{k} in {polymesh_dir}") from None
 
 
-def membrane_area(polymesh_dir, k: int) -> float:
-    """Full-revolution outer membrane area (m²) of cell k: faces between membrane_k and plasma."""
-    mesh = _mesh(polymesh_dir)
+def outer_membrane_faces(mesh: PolyMesh, k: int) -> np.ndarray:
+    """Internal faces between membrane_k and plasma: the outer surface of cell k."""
     try:
         membrane, plasma = mesh.cell_zones[f"membrane_{k}"], mesh.cell_zones["plasma"]
     except KeyError as missing:
-        raise ValueError(f"no zone {missing} in {polymesh_dir}") from None
+        raise ValueError(f"no cellZone {missing} in the mesh") from None
     zone_of = np.full(mesh.n_cells, -1)
     zone_of[plasma] = 0
     zone_of[membrane] = 1
     n_internal = len(mesh.neighbour)
     a, b = zone_of[mesh.owner[:n_internal]], zone_of[mesh.neighbour]
-    interface = np.flatnonzero(((a == 0) & (b == 1)) | ((a == 1) & (b == 0)))
+    return np.flatnonzero(((a == 0) & (b == 1)) | ((a == 1) & (b == 0)))
+
+
+def membrane_area(polymesh_dir, k: int) -> float:
+    """Full-revolution outer membrane area (m²) of cell k: faces between membrane_k and plasma."""
+    mesh = _mesh(polymesh_dir)
+    interface = outer_membrane_faces(mesh, k)
     area = np.linalg.norm(face_area_vectors(mesh)[interface], axis=1).sum()
     return float(area * revolution_factor(mesh))

@@ -15,21 +15,8 @@ from collections import defaultdict
 
 import numpy as np
 
-from ..mesh.measure import PolyMesh
+from ..mesh.measure import PolyMesh, outer_membrane_faces
 from .case_mesh import meridian_coordinates
-
-
-def _interface_faces(mesh: PolyMesh, k: int) -> np.ndarray:
-    try:
-        membrane, plasma = mesh.cell_zones[f"membrane_{k}"], mesh.cell_zones["plasma"]
-    except KeyError as missing:
-        raise ValueError(f"no cellZone {missing} in the mesh") from None
-    zone = np.full(mesh.n_cells, -1)
-    zone[plasma] = 0
-    zone[membrane] = 1
-    n_internal = len(mesh.neighbour)
-    a, b = zone[mesh.owner[:n_internal]], zone[mesh.neighbour]
-    return np.flatnonzero((a + b == 1) & (a >= 0) & (b >= 0))
 
 
 def _chain(edges: list[tuple[int, int]], xr: np.ndarray) -> list[int]:
@@ -59,7 +46,7 @@ def _chain(edges: list[tuple[int, int]], xr: np.ndarray) -> list[int]:
 
 def outer_membrane_profile(mesh: PolyMesh, k: int) -> np.ndarray:
     """Outer contour of cell k as an (M, 2) array of (x, r) [m], rear axis point to front axis point."""
-    faces = _interface_faces(mesh, k)
+    faces = outer_membrane_faces(mesh, k)
     if faces.size == 0:
         raise ValueError(f"cell {k}: no faces between membrane_{k} and plasma")
     points = mesh.points
