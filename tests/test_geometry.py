@@ -172,8 +172,8 @@ def test_bottleneck_is_smooth_and_monotone(seed_bottleneck):
     assert np.all(np.diff(r) <= 1e-15 * r[1:])  # monotone narrowing, up to round-off
     # Smootherstep has |R''| ≤ 5.78 ΔR/w²; a kink (C¹ break) would make the
     # second difference ~ jump/step, orders of magnitude above this bound.
-    second = np.abs(np.diff(r, 2)) / step**2
-    assert second.max() <= 5.78 * 1.5 * UM / (50 * UM) ** 2 * 1.01
+    curvature = np.abs(np.diff(r, 2)) / step**2
+    assert curvature.max() <= 5.78 * 1.5 * UM / (50 * UM) ** 2 * 1.01
 
 
 def test_bottleneck_rejects_overlapping_transitions():
@@ -196,9 +196,10 @@ def test_invivo_profile_minima():
     # where they are, and the partial recovery between them
     x = np.linspace(0, 170e-6, 17001)
     d = 2 * p.radius(x)
-    first, second = x[x < 85e-6][np.argmin(d[x < 85e-6])], x[x > 85e-6][np.argmin(d[x > 85e-6])]
-    assert abs(first - 50e-6) < 5e-6 and abs(second - 120e-6) < 5e-6
-    between = d[(x > first) & (x < second)].max()
+    x_min_65 = x[x < 85e-6][np.argmin(d[x < 85e-6])]  # where the 6.5 um minimum is
+    x_min_55 = x[x > 85e-6][np.argmin(d[x > 85e-6])]  # where the 5.5 um minimum is
+    assert abs(x_min_65 - 50e-6) < 5e-6 and abs(x_min_55 - 120e-6) < 5e-6
+    between = d[(x > x_min_65) & (x < x_min_55)].max()
     assert 6.5 * UM < between < 8.5 * UM
     assert p.varying_intervals(-1e-3, 1e-3) == [(0.0, pytest.approx(170e-6, rel=1e-12))]
 

@@ -18,7 +18,6 @@ import pytest
 from matplotlib.image import imread
 from scipy.ndimage import binary_erosion
 
-from foamrbc.case import make_case
 from foamrbc.cli import main as cli_main
 from foamrbc.errors import FoamrbcError
 from foamrbc.post import load, plots
@@ -33,20 +32,6 @@ from test_results import short_smoke_run, step_line, write_csv
 
 #: a PNG whose pixel standard deviation (0..1 scale) is below this is blank
 BLANK_STD = 0.02
-
-
-@pytest.fixture(scope="module")
-def smoke_mesh_case(tmp_path_factory) -> Path:
-    case = tmp_path_factory.mktemp("mesh") / "smoke"
-    make_case(load_scene("smoke"), case, progress=lambda *a: None)
-    return case
-
-
-@pytest.fixture
-def case(smoke_mesh_case, tmp_path) -> Path:
-    dst = tmp_path / "smoke"
-    shutil.copytree(smoke_mesh_case, dst)
-    return dst
 
 
 # -- refusing ------------------------------------------------------------------------------

@@ -19,7 +19,6 @@ import h5py
 import numpy as np
 import pytest
 
-from foamrbc.case import make_case
 from foamrbc.errors import FoamrbcError
 from foamrbc.post import load
 from foamrbc.post.case_mesh import mesh_at
@@ -47,21 +46,6 @@ def write_csv(case: Path, lines: list[str], partial: str = "") -> None:
     path = steps_csv_path(case)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("\n".join([HEADER, *lines]) + "\n" + partial)
-
-
-@pytest.fixture(scope="module")
-def smoke_mesh_case(tmp_path_factory) -> Path:
-    case = tmp_path_factory.mktemp("mesh") / "smoke"
-    make_case(load_scene("smoke"), case, progress=lambda *a: None)
-    return case
-
-
-@pytest.fixture
-def case(smoke_mesh_case, tmp_path) -> Path:
-    """A fresh copy of the smoke case (scene, mesh, 0/) without results."""
-    dst = tmp_path / "smoke"
-    shutil.copytree(smoke_mesh_case, dst)
-    return dst
 
 
 def test_units_come_from_the_names():
