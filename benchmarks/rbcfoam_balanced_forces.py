@@ -41,6 +41,14 @@ def main() -> int:
     ap.add_argument("--dt", type=float, default=1e-5)
     ap.add_argument("--radius-um", type=float, default=2.0)
     ap.add_argument("--size-um", type=float, default=0.3)
+    ap.add_argument("--rbc", action="append", default=[], metavar="KEY=VALUE",
+                    help="override an entry of system/fvSolution's RBC dictionary (repeatable)")
+    ap.add_argument("--layers", type=int, default=3, help="cell layers across the membrane")
+    ap.add_argument("--along", type=int, help="membrane cells along the meridian (default: from the size)")
+    ap.add_argument("--point-prestress", action="store_true",
+                    help="start from F fitted to the reference points (mesh-dependent, non-uniform tension) "
+                         "instead of the exact equal-biaxial F at each cell centre")
+    ap.add_argument("--relax-u", type=float, help="override the momentum relaxation factor")
     args = ap.parse_args()
 
     build(progress=lambda *_: None)
@@ -58,7 +66,8 @@ def main() -> int:
     radius = args.radius_um * UM
     sphere = RBCShape("sphere", 2 * radius, 2.0, 0.0, 0.0, membrane_thickness=0.2 * UM)
     mesh = mesh_meridian(ConstantProfile(2 * radius), [(sphere, 0.0)], -radius - 5 * UM, radius + 5 * UM,
-                         size=args.size_um * UM)
+                         size=args.size_um * UM, membrane_layers=args.layers,
+                         membrane_cells_along=args.along)
     shutil.rmtree(case / "constant" / "polyMesh")
     write_wedge_polymesh(mesh, case / "constant" / "polyMesh")
     u_file = case / "0" / "U"
@@ -88,6 +97,37 @@ def main() -> int:
     (case / "constant" / "pointReference").write_text(
         "FoamFile { version 2.0; format ascii; class vectorField; object pointReference; }\n"
         f"{len(ref)}\n(\n{body}\n)\n")
+
+    if not args.point_prestress:
+        # the exact deformation gradient of the mapping at each membrane cell centre: uniform
+        # tension along the membrane, so any flow is the discretisation's, not a tension gradient's
+        run_program("postProcess", case, ["-func", "writeCellCentres", "-time", "0"], env=built_env())
+        centres = read_internal_field(case / "0" / "C")
+        for name in ("C", "Cx", "Cy", "Cz"):
+            (case / "0" / name).unlink()
+        grad = np.tile(np.eye(3).ravel(), (len(centres), 1))
+        cells = poly.cell_zones["membrane_0"]
+        rho_c = np.linalg.norm(centres[cells], axis=1)
+        lam_t = rho_c / np.cbrt(rho_c**3 - r_out**3 + (r_out / args.stretch) ** 3)
+        e_r = centres[cells] / rho_c[:, None]
+        stretch_tensor = (lam_t[:, None, None] * np.eye(3)
+                          + (lam_t**-2 - lam_t)[:, None, None] * e_r[:, :, None] * e_r[:, None, :])
+        grad[cells] = stretch_tensor.reshape(-1, 9)
+        body = "\n".join("(" + " ".join(f"{v:.15g}" for v in row) + ")" for row in grad)
+        (case / "0" / "F").write_text(
+            "FoamFile { version 2.0; format ascii; class volTensorField; object F; }\n"
+            "dimensions [0 0 0 0 0 0 0];\n"
+            f"internalField nonuniform List<tensor> {len(grad)}\n(\n{body}\n)\n;\n"
+            "boundaryField { \".*\" { type zeroGradient; } front { type wedge; } back { type wedge; } }\n")
+
+    fv_solution = case / "system" / "fvSolution"
+    text = fv_solution.read_text()
+    for item in args.rbc:
+        key, value = item.split("=", 1)
+        text = re.sub(r"(\nRBC\s*\{)", rf"\1\n    {key} {value};", text, count=1)
+    if args.relax_u is not None:
+        text = re.sub(r"equations\s*\{\s*U\s+[0-9.eE+-]+;", f"equations {{ U {args.relax_u};", text)
+    fv_solution.write_text(text)
 
     run_program("rbcFoam", case, env=built_env(), check=False)
     times = [p for p in case.iterdir() if p.is_dir() and re.fullmatch(r"[0-9.eE+-]+", p.name) and p.name != "0"]

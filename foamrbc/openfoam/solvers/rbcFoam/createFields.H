@@ -97,14 +97,8 @@ volScalarField secantModulus
 
 // Elastic force as a face "flux" (N/m^3 x m^2): enters the pressure equation
 // and, reconstructed, the momentum equation, so that at rest it is balanced
-// by the pressure gradient at faces (as interFoam does for surface tension)
-volVectorField fElastic
-(
-    IOobject("fElastic", runTime.timeName(), mesh),
-    mesh,
-    dimensionedVector("f", dimForce/dimVolume, Zero),
-    "zeroGradient"
-);
+// by the pressure gradient at faces (elasticForceFlux says how)
+elasticForceFlux forceFlux(mesh, solid);
 surfaceScalarField phiForce
 (
     IOobject("phiElastic", runTime.timeName(), mesh),

@@ -9,10 +9,20 @@
     volScalarField rAtU(consistent ? volScalarField(1.0/(1.0/rAU - UEqn.H1())) : rAU);
     surfaceScalarField rAtUf("rAtUf", fvc::interpolate(rAtU));
 
+    // SIMPLEC: the net face force (elastic minus pressure gradient) of the
+    // previous iterate moves from rAU to rAtU in both HbyA and its flux, so
+    // that at convergence U = rAU (H + f - grad p) and phi is its Rhie-Chow
+    // flux with rAU: the fixed point is the momentum solution whatever rAtU.
+    // (Correcting only the pressure part, as simpleFoam does, leaves the
+    // elastic force weighted by rAtU at the fixed point: a spurious flow.)
     volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p));
-    HbyA -= (rAU - rAtU)*reconstructFlux(fvc::snGrad(p)*mesh.magSf());
-
     surfaceScalarField phiHbyA("phiHbyA", fvc::flux(HbyA) + rAtUf*phiForce);
+    if (consistent)
+    {
+        const surfaceScalarField netForce(phiForce - fvc::snGrad(p)*mesh.magSf());
+        phiHbyA += fvc::interpolate(rAU - rAtU)*netForce;
+        HbyA += (rAU - rAtU)*reconstructFlux(netForce);
+    }
 
     tmp<volScalarField> trAtU(rAtU);
     constrainPressure(p, U, phiHbyA, trAtU());

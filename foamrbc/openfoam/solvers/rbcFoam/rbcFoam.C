@@ -26,6 +26,7 @@ Description
 #include "membraneMeshMotion.H"
 #include "redCellMeasures.H"
 #include "reconstructFlux.H"
+#include "elasticForceFlux.H"
 #include "polyMeshTools.H"
 #include "volPointInterpolation.H"
 #include "unitConversion.H"
@@ -132,8 +133,7 @@ int main(int argc, char *argv[])
                         << " membrane cells folded at the provisional positions" << endl;
                 }
             }
-            fElastic = fvc::div(mesh.Sf() & fvc::interpolate(tau));
-            phiForce = fvc::interpolate(fElastic) & mesh.Sf();
+            phiForce = forceFlux.flux(tau);
 
             // Pressure-velocity iterations at fixed elastic stress: the
             // pressure must have caught up with the elastic load before the
