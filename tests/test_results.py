@@ -29,7 +29,7 @@ from foamrbc.post.steps_csv import read_steps_csv, steps_csv_path
 from foamrbc.scene import load_scene
 
 HEADER = ("time_s,dt_s,p_inlet_Pa,p_outlet_Pa,flow_rate_m3_s,resistance_Pa_s_m3,max_non_orthogonality_deg,"
-          "max_skewness,outer_iterations,velocity_change,pressure_residual,wall_time_s,centroid_x_m_0,"
+          "max_skewness,outer_iterations,velocity_change,pressure_residual,momentum_residual,wall_time_s,centroid_x_m_0,"
           "velocity_x_m_s_0,length_m_0,diameter_m_0,aspect_ratio_0,volume_m3_0,area_m2_0")
 N_COLUMNS = len(HEADER.split(","))
 
@@ -37,7 +37,7 @@ N_COLUMNS = len(HEADER.split(","))
 def step_line(i: int, dt: float = 2e-6, t0: float = 0.0) -> str:
     """A steps.csv line whose every value is a known function of the step number."""
     t = t0 + (i + 1) * dt
-    values = [t, dt, 0.0, -20.0 - i, 2.8e-14, 7e14 + i, 34.0 + 0.01 * i, 0.67, 23, 1e-6, 5e-6, 0.4 * (i + 1),
+    values = [t, dt, 0.0, -20.0 - i, 2.8e-14, 7e14 + i, 34.0 + 0.01 * i, 0.67, 23, 1e-6, 5e-6, 2e-7, 0.4 * (i + 1),
               1.5e-3 * t, 1.5e-3, 1.307e-6, 4e-6, 0.32675, 1.3437e-17, 3.5e-11]
     return ",".join(repr(float(v)) for v in values)
 

@@ -15,6 +15,19 @@ tmp<fvVectorMatrix> tUEqn
 );
 fvVectorMatrix& UEqn = tUEqn.ref();
 
-UEqn.relax();
+// The relaxation source (1 - alpha)/alpha A U uses U as it is now; pEqn.H
+// needs it and the face flux of the same iterate (see there)
+const volVectorField Urelaxed("Urelaxed", U);
+const surfaceScalarField phiRelaxed("phiRelaxed", phi);
+const scalar alphaU = mesh.relaxEquation("U") ? mesh.equationRelaxationFactor("U") : 1.0;
+UEqn.relax(alphaU);
 
-solve(UEqn == reconstructFlux(phiForce - fvc::snGrad(p)*mesh.magSf()));
+{
+    // The axial and radial components: on the wedge the out-of-plane Uz is
+    // ~0 and its normalised residual is round-off over round-off
+    const vector residual
+    (
+        solve(UEqn == reconstructFlux(phiForce - fvc::snGrad(p)*mesh.magSf())).initialResidual()
+    );
+    if (inner == 0) info.momentumResidual = max(residual.x(), residual.y());
+}

@@ -17,6 +17,10 @@
     // elastic force weighted by rAtU at the fixed point: a spurious flow.)
     volVectorField HbyA(constrainHbyA(rAU*UEqn.H(), U, p));
     surfaceScalarField phiHbyA("phiHbyA", fvc::flux(HbyA) + rAtUf*phiForce);
+    // HbyA holds (1 - alpha) U of the relaxation: take its flux as the face
+    // flux phi of that iterate, not the interpolated cell velocity, so the
+    // converged Rhie-Chow flux (and the solution) does not depend on alpha
+    phiHbyA += (1 - alphaU)*(phiRelaxed - fvc::flux(Urelaxed));
     if (consistent)
     {
         const surfaceScalarField netForce(phiForce - fvc::snGrad(p)*mesh.magSf());
@@ -32,7 +36,7 @@
         fvScalarMatrix pEqn(fvm::laplacian(rAtUf, p) == fvc::div(phiHbyA));
         pEqn.setReference(pRefCell, pRefValue);
         const scalar residual = pEqn.solve().initialResidual();
-        if (corr == 0) info.pressureResidual = residual;
+        if (inner == 0 && pCorr == 0 && corr == 0) info.pressureResidual = residual;
         if (corr == nNonOrthCorr)
         {
             phi = phiHbyA - pEqn.flux();

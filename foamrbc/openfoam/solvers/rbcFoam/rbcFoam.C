@@ -142,7 +142,7 @@ int main(int argc, char *argv[])
             {
                 #include "UEqn.H"
                 // PISO-like: several pressure corrections per momentum assembly
-                for (label corr = 0; corr < nPressureCorr; ++corr)
+                for (label pCorr = 0; pCorr < nPressureCorr; ++pCorr)
                 {
                     #include "pEqn.H"
                 }
@@ -155,13 +155,24 @@ int main(int argc, char *argv[])
             if (debugOuter)
             {
                 Info<< "    outer " << outer << ": max|U| " << gMax(mag(U.primitiveField())())
-                    << " change " << change << endl;
+                    << " change " << change << " U residual " << info.momentumResidual
+                    << " p residual " << info.pressureResidual << endl;
             }
             if (!finiteField(U, p))
             {
                 break;
             }
-            if (outer >= nOuterMin && change < outerTolerance && nInverted == 0)
+            // Converged when the iterate has stopped moving and the Stokes
+            // equations it satisfies at the start of this iteration (the
+            // first inner pass's initial residuals) are solved: a small
+            // change alone can be a slow SIMPLE iteration, not a solution
+            if
+            (
+                outer >= nOuterMin && nInverted == 0
+             && change < outerTolerance
+             && info.momentumResidual < residualTolerance
+             && info.pressureResidual < residualTolerance
+            )
             {
                 converged = true;
                 break;

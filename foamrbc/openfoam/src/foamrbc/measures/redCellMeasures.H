@@ -28,6 +28,7 @@ struct stepInfo
     label outerIterations = 0;
     scalar velocityChange = 0;
     scalar pressureResidual = 0;
+    scalar momentumResidual = 0;
     scalar maxNonOrthogonality = 0;
     scalar maxSkewness = 0;
     scalar flowRate = 0;
