@@ -24,4 +24,4 @@ const bool consistent = rbcDict.getOrDefault<bool>("consistent", false);
 const bool adaptive = runTime.controlDict().getOrDefault<bool>("adjustTimeStep", true);
 const scalar maxDeltaT = runTime.controlDict().getOrDefault<scalar>("maxDeltaT", GREAT);
 const scalar minDeltaT = runTime.controlDict().getOrDefault<scalar>("minDeltaT", 1e-9);
-const label growBelow = runTime.controlDict().getOrDefault<label>("growBelowIterations", 30);
+const label growBelow = runTime.controlDict().getOrDefault<label>("growBelowIterations", 60);

@@ -19,6 +19,8 @@ Foam::membraneMeshMotion::membraneMeshMotion
     onAxis_(mesh.nPoints()),
     onWall_(mesh.nPoints()),
     onEnds_(mesh.nPoints()),
+    fixedPatches_(readFixedPatches(mesh, solid.dict())),
+    onFixed_(mesh.nPoints()),
     cellDisplacement_
     (
         IOobject
@@ -33,7 +35,8 @@ Foam::membraneMeshMotion::membraneMeshMotion
         dimensionedVector(dimLength, Zero),
         [&]()
         {
-            // slip on wall and ends (points slide along them), wedge on front/back
+            // slip on wall and ends (points slide along them), wedge on
+            // front/back, zero displacement on fixed patches
             wordList types(mesh.boundary().size(), "slip");
             forAll(mesh.boundary(), patchi)
             {
@@ -41,6 +44,10 @@ Foam::membraneMeshMotion::membraneMeshMotion
                 {
                     types[patchi] = "wedge";
                 }
+            }
+            for (const label patchi : fixedPatches_)
+            {
+                types[patchi] = "fixedValue";
             }
             return types;
         }()
@@ -82,6 +89,11 @@ Foam::membraneMeshMotion::membraneMeshMotion
             }
         }
     }
+    for (const label patchi : fixedPatches_)
+    {
+        onFixed_.set(mesh.boundaryMesh()[patchi].meshPoints());
+    }
+
     SortableList<scalar> sortedX(wx);
     wallX_.setSize(wx.size());
     wallR_.setSize(wx.size());
@@ -90,6 +102,36 @@ Foam::membraneMeshMotion::membraneMeshMotion
         wallX_[i] = sortedX[i];
         wallR_[i] = wr[sortedX.indices()[i]];
     }
+}
+
+
+Foam::labelList Foam::membraneMeshMotion::readFixedPatches
+(
+    const fvMesh& mesh,
+    const dictionary& dict
+)
+{
+    const dictionary* motionDict = dict.findDict("meshMotion");
+    wordList names;
+    if (!motionDict || !motionDict->readIfPresent("fixedPatches", names))
+    {
+        return labelList();
+    }
+    labelList ids(names.size());
+    forAll(names, i)
+    {
+        ids[i] = mesh.boundaryMesh().findPatchID(names[i]);
+        if (ids[i] < 0 || isA<wedgeFvPatch>(mesh.boundary()[max(ids[i], 0)]))
+        {
+            FatalIOErrorInFunction(*motionDict)
+                << "membraneProperties: meshMotion.fixedPatches names '" << names[i]
+                << "', which is " << (ids[i] < 0 ? "no patch" : "a wedge patch")
+                << " of the mesh; patches: " << mesh.boundaryMesh().names()
+                << exit(FatalIOError);
+        }
+    }
+    Info<< "membraneMeshMotion: points of " << names << " stay fixed" << endl;
+    return ids;
 }
 
 
@@ -214,6 +256,11 @@ Foam::tmp<Foam::pointField> Foam::membraneMeshMotion::newPoints
         {
             if (onEnds_.test(pointi)) x = m0.x();      // corners stay
             r = wallRadius(x);                          // wall: slide along it
+        }
+        if (onFixed_.test(pointi))                      // fixed patches: pinned
+        {
+            x = m0.x();
+            r = m0.y();
         }
         xNew[pointi] = onWedge(pointi, x, max(r, 0));
     }

@@ -16,6 +16,14 @@ Description
 
     The camera frame will slot in here: its mesh is the reference mesh
     translated by m_c plus a bearing solved the same way.
+
+    Optional, in constant/membraneProperties:
+        meshMotion { fixedPatches (inlet outlet); }
+    pins the points of the named patches at their initial positions (the
+    smoothing sees a zero displacement there) instead of letting them slide:
+    for cases whose boundaries are not a capillary's, e.g. the spherical
+    shell of the inflation test. Without the entry nothing is pinned. A mesh
+    without wall faces is fine (there is no wall to slide along).
 \*---------------------------------------------------------------------------*/
 
 #ifndef foamrbc_membraneMeshMotion_H
@@ -42,12 +50,20 @@ class membraneMeshMotion
     //- Point kinds
     bitSet onAxis_, onWall_, onEnds_;
 
+    //- Patches whose points stay at their initial positions
+    //  (membraneProperties meshMotion.fixedPatches), and their points
+    labelList fixedPatches_;
+    bitSet onFixed_;
+
     //- The wall as r(x), from the initial wall points (sorted by x)
     scalarField wallX_, wallR_;
 
     volVectorField cellDisplacement_;
 
     scalar wallRadius(scalar x) const;
+
+    //- Patch indices named by meshMotion.fixedPatches (empty without it)
+    static labelList readFixedPatches(const fvMesh& mesh, const dictionary& dict);
 
 public:
 

@@ -1,0 +1,363 @@
+"""Inflation of a thick-walled incompressible Yeoh spherical shell by an internal pressure.
+
+The verification case of rbcFoam's elastic stress under large strain: a spherical shell
+A < ρ < B (zone ``membrane_0``) around a fluid cavity (zone ``cytosol_0``) in a fluid
+(zone ``plasma``), on a structured polar mesh of the meridian plane written as a wedge.
+The cavity is fed through a small source sphere ρ = ε (patch ``inlet``, p = P) and the
+outer fluid ends on a far sphere (patch ``outlet``, p = 0); both spheres are pinned
+(``meshMotion { fixedPatches (inlet outlet); }``). At rest, the pressure is P in the cavity
+and 0 outside, and the shell carries the jump.
+
+Exact answer (the quasi-static state, independent of the viscosities): with the
+incompressible radial map ρ0³ = ρ³ − a³ + A³ (a, b the deformed inner and outer radii,
+b³ = a³ − A³ + B³), the hoop stretch λ = ρ/ρ0 and the deviatoric Yeoh stress
+τ = 2 W1 dev(B̄), W1 = G0/2 + 3 C (I1 − 3)², I1 = 2λ² + λ⁻⁴, radial equilibrium
+dσrr/dρ = 2 (σθθ − σrr)/ρ gives
+
+    P = ∫_a^b 2 · 2 W1(λ) (λ² − λ⁻⁴) / ρ dρ,
+
+which :func:`inflation_pressure` integrates and :func:`outer_radius` inverts.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+import shutil
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from foamrbc.mesh.meridian import MeridianMesh
+
+UM = 1e-6
+
+# Geometry of the suggested set-up [m]: source sphere, shell, far sphere.
+SOURCE_RADIUS = 0.2 * UM
+INNER_RADIUS = 1.0 * UM
+OUTER_RADIUS = 1.5 * UM
+FAR_RADIUS = 6.0 * UM
+
+
+# -- the exact quasi-static answer --------------------------------------------------
+
+
+def yeoh_w1(i1, shear_modulus: float, yeoh_c: float):
+    """dW/dI1 of W = G0/2 (I1 − 3) + C (I1 − 3)³ [Pa]."""
+    return 0.5 * shear_modulus + 3.0 * yeoh_c * (np.asarray(i1) - 3.0) ** 2
+
+
+def inflation_pressure(b: float, *, shear_modulus: float, yeoh_c: float,
+                       inner_radius: float = INNER_RADIUS, outer_radius: float = OUTER_RADIUS) -> float:
+    """Internal pressure [Pa] that holds the shell A..B at deformed outer radius b (quasi-static)."""
+    big_a, big_b = inner_radius, outer_radius
+    a3 = b**3 - big_b**3 + big_a**3
+    if a3 <= 0:
+        raise ValueError(f"outer radius {b!r} m compresses the cavity to nothing")
+    a = math.cbrt(a3)
+    # the integrand is smooth on [a, b]: 64-point Gauss-Legendre is exact to round-off
+    nodes, weights = np.polynomial.legendre.leggauss(64)
+    rho = 0.5 * (a + b) + 0.5 * (b - a) * nodes
+    lam = rho / np.cbrt(rho**3 - a3 + big_a**3)
+    i1 = 2 * lam**2 + lam**-4
+    integrand = 2 * 2 * yeoh_w1(i1, shear_modulus, yeoh_c) * (lam**2 - lam**-4) / rho
+    return float(0.5 * (b - a) * np.dot(weights, integrand))
+
+
+def outer_radius(pressure: float, *, shear_modulus: float, yeoh_c: float,
+                 inner_radius: float = INNER_RADIUS, outer_radius: float = OUTER_RADIUS) -> float:
+    """Deformed outer radius b [m] of the shell under the internal pressure P (inverse of the above).
+
+    Raises ValueError if P(b) is not monotonic up to the answer (a neo-Hookean-like limit point:
+    the pressure-controlled quasi-static state is then not unique).
+    """
+    from scipy.optimize import brentq
+
+    kw = dict(shear_modulus=shear_modulus, yeoh_c=yeoh_c, inner_radius=inner_radius, outer_radius=outer_radius)
+    if pressure == 0:
+        return outer_radius
+    hi = 1.05 * outer_radius
+    while inflation_pressure(hi, **kw) < pressure:
+        hi *= 1.2
+        if hi > 100 * outer_radius:
+            raise ValueError(f"no outer radius below 100 B holds the pressure {pressure!r} Pa")
+    grid = np.linspace(outer_radius, hi, 200)
+    values = np.array([0.0] + [inflation_pressure(b, **kw) for b in grid[1:]])
+    if np.any(np.diff(values[values <= 1.01 * pressure]) <= 0):
+        raise ValueError(f"P(b) is not increasing below {pressure!r} Pa: the inflation has a limit point")
+    return float(brentq(lambda b: inflation_pressure(b, **kw) - pressure, outer_radius, hi, xtol=1e-18, rtol=1e-14))
+
+
+# -- the mesh -----------------------------------------------------------------------
+
+
+def _graded_steps(length: float, first: float, cap, growth: float) -> np.ndarray:
+    """Steps from one end of a segment of ``length``: ``first``, then ×``growth`` up to ``cap(position)``,
+    all scaled so that they add up to ``length`` exactly."""
+    steps, pos = [], 0.0
+    step = first
+    while pos < length:
+        steps.append(step)
+        pos += step
+        step = min(step * growth, cap(pos))
+    steps = np.array(steps)
+    if len(steps) > 1 and steps[-1] < 0.5 * steps[-2]:  # fold a sliver into its neighbour
+        steps[-2] += steps[-1]
+        steps = steps[:-1]
+    return steps * (length / steps.sum())
+
+
+def shell_radii(layers: int, angular_cells: int, *, source_radius=SOURCE_RADIUS, inner_radius=INNER_RADIUS,
+                outer_radius=OUTER_RADIUS, far_radius=FAR_RADIUS, growth: float = 1.2,
+                max_aspect: float = 1.5) -> tuple[np.ndarray, dict]:
+    """Radial node positions: a graded cavity, ``layers`` uniform layers across the shell, graded fluid.
+
+    Cells next to the shell are as deep as a shell layer; away from it they grow by ``growth`` per
+    cell but never get deeper than ``max_aspect`` times their arc length ρ Δφ (nor, inside, than
+    that near the small source sphere), so the cells stay near-square.
+    """
+    if not 0 < source_radius < inner_radius < outer_radius < far_radius:
+        raise ValueError("radii must satisfy 0 < source < inner < outer < far")
+    if layers < 1 or angular_cells < 2 or angular_cells % 2:
+        raise ValueError("layers must be >= 1 and angular_cells even (a node on the equator) and >= 2")
+    h = (outer_radius - inner_radius) / layers
+    dphi = math.pi / angular_cells
+    cavity = _graded_steps(inner_radius - source_radius, h,
+                           lambda s: max_aspect * (inner_radius - s) * dphi, growth)
+    fluid = _graded_steps(far_radius - outer_radius, h,
+                          lambda s: max_aspect * (outer_radius + s) * dphi, growth)
+    cavity_nodes = inner_radius - np.concatenate([[0.0], np.cumsum(cavity)])[::-1]
+    cavity_nodes[0] = source_radius
+    shell_nodes = np.linspace(inner_radius, outer_radius, layers + 1)
+    fluid_nodes = outer_radius + np.concatenate([[0.0], np.cumsum(fluid)])
+    fluid_nodes[-1] = far_radius
+    radii = np.concatenate([cavity_nodes[:-1], shell_nodes, fluid_nodes[1:]])
+    n_cavity = len(cavity_nodes) - 1
+    zones = {"cytosol_0": (0, n_cavity), "membrane_0": (n_cavity, n_cavity + layers),
+             "plasma": (n_cavity + layers, len(radii) - 1)}
+    return radii, zones
+
+
+def shell_mesh(layers: int = 4, angular_cells: int | None = None, **radii_kw) -> MeridianMesh:
+    """Structured polar meridian mesh of the shell case: radii × angles 0..π, CCW quads.
+
+    ``angular_cells`` defaults to 8 × layers (cells of the shell about square). Boundary: the
+    source sphere is ``inlet``, the far sphere ``outlet``; the axis (φ = 0, π) gets no patch.
+    """
+    if angular_cells is None:
+        angular_cells = 8 * layers
+    radii, zones = shell_radii(layers, angular_cells, **radii_kw)
+    phi = np.linspace(0.0, math.pi, angular_cells + 1)
+    nr, nphi = len(radii), len(phi)
+    x = radii[:, None] * np.cos(phi)[None, :]
+    r = radii[:, None] * np.sin(phi)[None, :]
+    x[:, 0], x[:, -1] = radii, -radii  # exactly on the axis at both ends
+    r[:, 0] = r[:, -1] = 0.0
+    points = np.column_stack([x.ravel(), r.ravel()])
+    index = np.arange(nr * nphi).reshape(nr, nphi)
+    # (ρ_i, φ_j) → (ρ_i+1, φ_j) → (ρ_i+1, φ_j+1) → (ρ_i, φ_j+1) is counter-clockwise in (x, r)
+    quads = np.column_stack([index[:-1, :-1].ravel(), index[1:, :-1].ravel(),
+                             index[1:, 1:].ravel(), index[:-1, 1:].ravel()])
+    zone_of_layer = np.empty(nr - 1, dtype=object)
+    for name, (lo, hi) in zones.items():
+        zone_of_layer[lo:hi] = name
+    zone = list(np.repeat(zone_of_layer, nphi - 1))
+    boundary = {
+        "inlet": np.column_stack([index[0, 1:], index[0, :-1]]),
+        "outlet": np.column_stack([index[-1, :-1], index[-1, 1:]]),
+    }
+    return MeridianMesh(points=points, faces=list(quads), zone=zone, boundary=boundary,
+                        info={"structured": (nr - 1, angular_cells), "layers": layers, "radii": radii})
+
+
+# -- the case -----------------------------------------------------------------------
+
+
+@dataclass
+class ShellCase:
+    """What a made shell case is: its load, exact answer and mesh."""
+
+    case: Path
+    pressure_Pa: float
+    exact_outer_radius_m: float
+    layers: int
+    angular_cells: int
+    n_cells: int
+    shear_modulus_Pa: float
+    yeoh_C_Pa: float
+    inner_radius_m: float = INNER_RADIUS
+    outer_radius_m: float = OUTER_RADIUS
+    viscosity_Pa_s: float = 0.0
+    info: dict = field(default_factory=dict)
+
+
+def _template_scene(shear_modulus, yeoh_c, end_s, dt_s, max_dt_s):
+    from foamrbc.scene import resolve
+
+    # any small rbcFoam scene: only its dictionaries are kept, the mesh is replaced
+    return resolve({"scene": "shell-inflation",
+                    "capillary": {"radius_um": 3.0, "start_um": -10, "end_um": 10},
+                    "cells": {"count": 1, "radius_um": 1.5, "mean_position_um": 0},
+                    "membrane": {"law": "yeoh", "shear_modulus_Pa": shear_modulus, "yeoh_C_Pa": yeoh_c},
+                    "mesh": {"size_um": 0.6, "upstream_margin_um": 2, "downstream_margin_um": 2},
+                    "time": {"end_s": end_s, "dt_s": dt_s, "max_dt_s": max_dt_s, "adaptive": True,
+                             "write_interval_s": end_s}})
+
+
+def _sub(path: Path, pattern: str, replacement: str, count: int = 1, flags=re.S) -> None:
+    text, n = re.subn(pattern, replacement, path.read_text(), count=count, flags=flags)
+    if n != count and count:
+        raise RuntimeError(f"{path.name}: pattern {pattern!r} not found")
+    path.write_text(text)
+
+
+def make_shell_case(case, *, stretch: float | None = None, pressure: float | None = None, layers: int = 4,
+                    angular_cells: int | None = None, shear_modulus: float = 56.5, yeoh_c: float = 56.5 / 30,
+                    viscosity: float = 1e-3, end_s: float = 0.02, dt_s: float = 1e-5, max_dt_s: float = 2e-3,
+                    outer_tolerance: float = 1e-6, velocity_scale: float | None = None) -> ShellCase:
+    """Write the shell-inflation case into ``case`` (which must not exist or be empty).
+
+    The load is ``pressure`` [Pa], or the exact pressure for an outer-radius ``stretch`` b/B.
+    ``viscosity`` [Pa s] is given to all three zones (the quasi-static answer does not depend on it;
+    the approach to it takes a few μ/G0). ``velocity_scale`` [m/s], the floor of the outer
+    iterations' relative velocity change, defaults to G0 (B − A)/μ/100, about the initial
+    inflation speed over 100.
+    """
+    from foamrbc.case import make_case
+    from foamrbc.mesh.polymesh import write_wedge_polymesh
+
+    case = Path(case)
+    kw = dict(shear_modulus=shear_modulus, yeoh_c=yeoh_c)
+    if (stretch is None) == (pressure is None):
+        raise ValueError("give exactly one of stretch and pressure")
+    if pressure is None:
+        pressure = inflation_pressure(stretch * OUTER_RADIUS, **kw)
+    exact = outer_radius(pressure, **kw)
+    if velocity_scale is None:
+        velocity_scale = shear_modulus * (OUTER_RADIUS - INNER_RADIUS) / viscosity / 100
+
+    scene = _template_scene(shear_modulus, yeoh_c, end_s, dt_s, max_dt_s)
+    with tempfile.TemporaryDirectory(prefix="shell-template-") as tmp:
+        make_case(scene, Path(tmp) / "case", progress=lambda *_: None)
+        if case.exists() and any(case.iterdir()):
+            raise FileExistsError(f"{case} exists and is not empty")
+        case.mkdir(parents=True, exist_ok=True)
+        for item in ("0", "constant", "system", "scene.yaml"):
+            src = Path(tmp) / "case" / item
+            (shutil.copytree if src.is_dir() else shutil.copy)(src, case / item)
+    mesh = shell_mesh(layers, angular_cells)
+    shutil.rmtree(case / "constant" / "polyMesh")
+    summary = write_wedge_polymesh(mesh, case / "constant" / "polyMesh")
+
+    # loads: p = P on the source sphere, 0 on the far sphere; the velocity is free on both
+    p_file, u_file = case / "0" / "p", case / "0" / "U"
+    _sub(p_file, r"inlet\s*\{[^}]*\}", f"inlet   {{ type fixedValue; value uniform {pressure!r}; }}")
+    _sub(p_file, r"outlet\s*\{[^}]*\}", "outlet  { type fixedValue; value uniform 0; }")
+    _sub(u_file, r"outlet\s*\{[^}]*\}", "outlet  { type zeroGradient; }")
+    _sub(u_file, r"[ \t]*//[^\n]*\n[ \t]*//[^\n]*\n", "", flags=0)  # the outlet's Poiseuille comment
+    with open(case / "constant" / "membraneProperties", "a") as f:
+        f.write("\n// inflation test: the source and far spheres stay where they are\n"
+                "meshMotion { fixedPatches (inlet outlet); }\n")
+    for zone in ("plasma", "cytosol", "membrane"):
+        _sub(case / "constant" / "transportProperties", rf"{zone}(\s*)\{{\s*mu [^;]+;",
+             rf"{zone}\1{{ mu {viscosity!r};")
+    fv = case / "system" / "fvSolution"
+    _sub(fv, r"(\nRBC\s*\{)", r"\1\n    conserveVolume      no;   // the shell's enclosed volume must change")
+    _sub(fv, r"outerTolerance\s+[^;]+;", f"outerTolerance      {outer_tolerance!r};")
+    _sub(fv, r"velocityScale\s+[^;]+;", f"velocityScale       {velocity_scale:.6g};")
+
+    return ShellCase(case=case, pressure_Pa=float(pressure), exact_outer_radius_m=exact, layers=layers,
+                     angular_cells=mesh.info["structured"][1], n_cells=summary["n_cells"],
+                     shear_modulus_Pa=shear_modulus, yeoh_C_Pa=yeoh_c, viscosity_Pa_s=viscosity,
+                     info={"mesh": summary})
+
+
+# -- measuring ----------------------------------------------------------------------
+
+
+@dataclass
+class ShellShape:
+    """The deformed shell, from the mesh points of its two surfaces."""
+
+    time: str
+    outer_mean_m: float
+    outer_min_m: float
+    outer_max_m: float
+    inner_mean_m: float
+    centre_x_m: float
+
+    @property
+    def sphericity_deviation(self) -> float:
+        """(max − min)/mean of the outer surface points' distance from the centre."""
+        return (self.outer_max_m - self.outer_min_m) / self.outer_mean_m
+
+
+def _interface_points(mesh, zone_a: str, zone_b: str) -> np.ndarray:
+    zone_of = np.full(mesh.n_cells, -1)
+    zone_of[mesh.cell_zones[zone_a]] = 0
+    zone_of[mesh.cell_zones[zone_b]] = 1
+    n = len(mesh.neighbour)
+    a, b = zone_of[mesh.owner[:n]], zone_of[mesh.neighbour]
+    faces = np.flatnonzero(((a == 0) & (b == 1)) | ((a == 1) & (b == 0)))
+    offsets = np.concatenate([[0], np.cumsum(mesh.face_sizes)])
+    return np.unique(np.concatenate([mesh.face_points[offsets[f]:offsets[f + 1]] for f in faces]))
+
+
+def time_directories(case) -> list[Path]:
+    case = Path(case)
+    dirs = [p for p in case.iterdir() if p.is_dir() and re.fullmatch(r"[0-9.eE+-]+", p.name)]
+    return sorted(dirs, key=lambda p: float(p.name))
+
+
+def measure_shell(case, time: str | None = None) -> ShellShape:
+    """Outer and inner radii of the shell at ``time`` (default: the latest written time)."""
+    from foamrbc.mesh.measure import read_points, read_polymesh
+
+    case = Path(case)
+    mesh = read_polymesh(case / "constant" / "polyMesh")
+    if time is None:
+        time = time_directories(case)[-1].name
+    moved = case / time / "polyMesh" / "points"
+    points = read_points(moved) if moved.is_file() else mesh.points
+    outer = _interface_points(mesh, "membrane_0", "plasma")
+    inner = _interface_points(mesh, "membrane_0", "cytosol_0")
+    # centre: the mean axial position of the two axis points of the outer surface
+    on_axis = outer[np.hypot(points[outer, 1], points[outer, 2]) == 0]
+    centre_x = float(points[on_axis, 0].mean()) if len(on_axis) else 0.0
+    centre = np.array([centre_x, 0.0, 0.0])
+    d_out = np.linalg.norm(points[outer] - centre, axis=1)
+    d_in = np.linalg.norm(points[inner] - centre, axis=1)
+    return ShellShape(time=time, outer_mean_m=float(d_out.mean()), outer_min_m=float(d_out.min()),
+                      outer_max_m=float(d_out.max()), inner_mean_m=float(d_in.mean()), centre_x_m=centre_x)
+
+
+def read_steps(case) -> list[dict]:
+    """rbcFoam's per-step record (postProcessing/rbcFoam/steps.csv) as floats."""
+    import csv
+
+    with open(Path(case) / "postProcessing" / "rbcFoam" / "steps.csv") as f:
+        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+def run_shell_case(shell: ShellCase, env=None) -> dict:
+    """Run rbcFoam on a made shell case; return the measured state against the exact one."""
+    from foamrbc.foam import run_program
+    from foamrbc.foam.build import built_env
+
+    run = run_program("rbcFoam", shell.case, env=env or built_env(), check=False)
+    status = (shell.case / "postProcessing" / "rbcFoam" / "status").read_text()
+    state = re.search(r"state\s+(\w+);", status).group(1)
+    shape = measure_shell(shell.case)
+    steps = read_steps(shell.case)
+    exact = shell.exact_outer_radius_m
+    return {
+        "returncode": run.returncode,
+        "state": state,
+        "shape": shape,
+        "steps": steps,
+        "relative_error": (shape.outer_mean_m - exact) / exact,
+        # error relative to the exact displacement b − B, a stricter measure at small stretch
+        "displacement_error": (shape.outer_mean_m - exact) / (exact - shell.outer_radius_m),
+    }
