@@ -30,10 +30,11 @@ from foamrbc.scene import load_scene, resolve
 
 def parachute_case(root: Path, size_um: float, dt: float, end: float) -> Path:
     raw = load_scene("parachute")
+    base_dir = raw.pop("_base_dir", None)
     raw["mesh"]["size_um"] = size_um
     raw["time"].update({"end_s": end, "dt_s": dt, "max_dt_s": dt, "adaptive": False, "write_interval_s": end})
     case = root / f"size{size_um:g}-dt{dt:g}"
-    make_case(resolve(raw), case, progress=lambda *_: None)
+    make_case(resolve(raw, base_dir=base_dir), case, progress=lambda *_: None)
     return case
 
 

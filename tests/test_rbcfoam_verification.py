@@ -6,12 +6,15 @@ chosen meshes are in benchmarks/ and docs/rbcFoam.md.
 
 from __future__ import annotations
 
+import csv
+import re
 import shutil
 
 import pytest
 
 from foamrbc.foam import build, run_program
 from foamrbc.foam.build import built_env
+from foamrbc.verification.relaxation import write_stretched_cell
 from foamrbc.verification.sphere import measure_at_rest, write_prestressed_sphere
 
 pytestmark = [pytest.mark.openfoam, pytest.mark.build,
@@ -37,3 +40,37 @@ def test_prestressed_sphere_at_rest_balances_pressure_and_elastic_force(tmp_path
     # here, so a 1 % match tells the two apart)
     thin = 2 * sphere.tension() / sphere.radius
     assert abs(sphere.pressure_jump() / thin - 1) > 0.03
+
+
+def test_stretched_cell_relaxes_to_its_reference_shape_keeping_its_volume(tmp_path):
+    # the seed cell stretched 20 % axially (L/D 0.430 against the resting 0.327) in a closed 6 um
+    # tube of quiescent plasma, volume *not* restored (conserveVolume no). Measured relaxation: the
+    # L/D excess decays with a time constant of ~10-15 ms (membrane and cytosol viscosity 8 mPa s
+    # over G0 h = 11.3 uN/m); at 50 ms it is ~0.6 % (docs/rbcFoam.md)
+    cell = write_stretched_cell(tmp_path / "relax", stretch=1.2, dt=2e-4, end=0.05)
+    _set_control(cell.case, "maxDeltaT", 5e-3)
+    run_program("rbcFoam", cell.case, env=built_env())
+    rows = _steps(cell.case)
+    ratios = [float(r["aspect_ratio_0"]) for r in rows]
+    # the criterion: back to the reference shape within 1 % in L/D ...
+    assert ratios[-1] == pytest.approx(cell.reference_aspect_ratio, rel=0.01)
+    # ... approached from above, without overshooting the reference
+    assert ratios[0] > ratios[-1]
+    assert min(ratios) > cell.reference_aspect_ratio * 0.99
+    # and the enclosed volume within 0.1 % of the initial one at every step
+    v0 = float((cell.case / "constant" / "redCellVolumes0").read_text().split("(")[-1].split(")")[0])
+    volumes = [float(r["volume_m3_0"]) for r in rows]
+    assert max(abs(v / v0 - 1) for v in volumes) < 1e-3
+    assert all(float(r["volume_correction_0"]) == 0 for r in rows)
+
+
+def _steps(case):
+    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
+        return list(csv.DictReader(f))
+
+
+def _set_control(case, key, value):
+    path = case / "system" / "controlDict"
+    text, n = re.subn(rf"^{key}\s+[^;]+;", f"{key} {value};", path.read_text(), flags=re.M)
+    assert n == 1, key
+    path.write_text(text)

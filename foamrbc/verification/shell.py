@@ -236,7 +236,8 @@ def make_shell_case(case, *, stretch: float | None = None, pressure: float | Non
         pressure = inflation_pressure(stretch * OUTER_RADIUS, **kw)
     exact = outer_radius(pressure, **kw)
     if velocity_scale is None:
-        velocity_scale = shear_modulus * (OUTER_RADIUS - INNER_RADIUS) / viscosity / 100
+        mu_max = max(viscosity.values()) if isinstance(viscosity, dict) else viscosity
+        velocity_scale = shear_modulus * (OUTER_RADIUS - INNER_RADIUS) / mu_max / 100
 
     scene = _template_scene(shear_modulus, yeoh_c, end_s, dt_s, max_dt_s)
     with tempfile.TemporaryDirectory(prefix="shell-template-") as tmp:
@@ -260,9 +261,10 @@ def make_shell_case(case, *, stretch: float | None = None, pressure: float | Non
     with open(case / "constant" / "membraneProperties", "a") as f:
         f.write("\n// inflation test: the source and far spheres stay where they are\n"
                 "meshMotion { fixedPatches (inlet outlet); }\n")
+    mu = viscosity if isinstance(viscosity, dict) else dict.fromkeys(("plasma", "cytosol", "membrane"), viscosity)
     for zone in ("plasma", "cytosol", "membrane"):
         _sub(case / "constant" / "transportProperties", rf"{zone}(\s*)\{{\s*mu [^;]+;",
-             rf"{zone}\1{{ mu {viscosity!r};")
+             rf"{zone}\1{{ mu {float(mu[zone])!r};")
     fv = case / "system" / "fvSolution"
     _sub(fv, r"(\nRBC\s*\{)", r"\1\n    conserveVolume      no;   // the shell's enclosed volume must change")
     _sub(fv, r"outerTolerance\s+[^;]+;", f"outerTolerance      {outer_tolerance!r};")
