@@ -131,6 +131,18 @@ def _velocity_scale(scene: dict) -> float:
     return flow if flow > 0 else relaxation
 
 
+def write_templates(scene: dict, case_dir: Path, subdir: str | None = None) -> dict:
+    """Render the case templates (or only those under ``subdir``, e.g. "0") for the case's mesh."""
+    values = _template_values(scene, case_dir / "constant" / "polyMesh")
+    root = TEMPLATES_DIR / subdir if subdir else TEMPLATES_DIR
+    for template in sorted(root.rglob("*")):
+        if template.is_file():
+            target = case_dir / template.relative_to(TEMPLATES_DIR)
+            target.parent.mkdir(parents=True, exist_ok=True)
+            target.write_text(render(template.read_text(), values))
+    return values
+
+
 def make_case(scene: dict, case_dir: Path | str, *, force: bool = False, progress=print) -> dict:
     """Write the case for a resolved scene; return a summary (cell counts per zone, timings)."""
     case_dir = Path(case_dir)
@@ -166,12 +178,7 @@ def make_case(scene: dict, case_dir: Path | str, *, force: bool = False, progres
     zones = write_wedge_polymesh(meridian, polymesh_dir, wedge_angle_deg=mesh_cfg["wedge_angle_deg"])
     t_write = time.time()
 
-    values = _template_values(scene, polymesh_dir)
-    for template in sorted(TEMPLATES_DIR.rglob("*")):
-        if template.is_file():
-            target = case_dir / template.relative_to(TEMPLATES_DIR)
-            target.parent.mkdir(parents=True, exist_ok=True)
-            target.write_text(render(template.read_text(), values))
+    values = write_templates(scene, case_dir)
     summary.update(
         application=values["application"],
         window_um=[win.x_min * 1e6, win.x_max * 1e6],

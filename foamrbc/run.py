@@ -119,15 +119,26 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
     if scene["physics"]["frame"] == "camera":
         print(f"{case}: note: the camera frame is not implemented yet; the mesh stays in the lab frame "
               "(standard ALE) and the run stops when the cells reach the end of the window", file=sys.stderr)
-    outcome = run_rbcfoam(case, scene)
+    from .remesh import remesh
+
+    last_remesh = None
+    while True:
+        outcome = run_rbcfoam(case, scene)
+        if outcome.state != "remesh":
+            break
+        latest = max(_time_dirs(case), key=lambda p: float(p.name))
+        if last_remesh is not None and float(latest.name) <= last_remesh:
+            raise FoamrbcError(
+                f"rbcFoam asked for a remesh at t = {latest.name} s again, right after remeshing there "
+                f"({outcome.reason}); the new mesh is no better. Everything computed so far is kept.")
+        summary = remesh(case, scene, latest.name, outcome.reason)
+        last_remesh = float(latest.name)
+        print(f"{case}: remeshed at t = {latest.name} s ({outcome.reason}): {summary['cells_before']} -> "
+              f"{summary['cells_after']} cells in {summary['seconds']} s; old mesh and times in "
+              f"{summary['archive']}", file=sys.stderr)
     if outcome.state == "finished":
         marker.write_text(f"rbcFoam t = {outcome.time_s}\n")
         return
-    if outcome.state == "remesh":
-        raise MissingPhysicsError(
-            f"rbcFoam stopped for remeshing at t = {outcome.time_s:.6g} s ({outcome.reason}); remeshing is "
-            "not implemented yet. Everything computed so far is kept in the case and results.h5."
-        )
     raise FoamrbcError(f"rbcFoam stopped at t = {outcome.time_s:.6g} s: {outcome.reason}. Everything computed "
                        "so far is kept; `foamrbc run` again resumes from the last written time.")
 

@@ -216,7 +216,8 @@ def _sub(path: Path, pattern: str, replacement: str, count: int = 1, flags=re.S)
 def make_shell_case(case, *, stretch: float | None = None, pressure: float | None = None, layers: int = 4,
                     angular_cells: int | None = None, shear_modulus: float = 56.5, yeoh_c: float = 56.5 / 30,
                     viscosity: float = 1e-3, end_s: float = 0.02, dt_s: float = 1e-5, max_dt_s: float = 2e-3,
-                    outer_tolerance: float = 1e-6, velocity_scale: float | None = None) -> ShellCase:
+                    outer_tolerance: float = 1e-6, velocity_scale: float | None = None,
+                    source_radius: float = SOURCE_RADIUS, far_radius: float = FAR_RADIUS) -> ShellCase:
     """Write the shell-inflation case into ``case`` (which must not exist or be empty).
 
     The load is ``pressure`` [Pa], or the exact pressure for an outer-radius ``stretch`` b/B.
@@ -248,7 +249,7 @@ def make_shell_case(case, *, stretch: float | None = None, pressure: float | Non
         for item in ("0", "constant", "system", "scene.yaml"):
             src = Path(tmp) / "case" / item
             (shutil.copytree if src.is_dir() else shutil.copy)(src, case / item)
-    mesh = shell_mesh(layers, angular_cells)
+    mesh = shell_mesh(layers, angular_cells, source_radius=source_radius, far_radius=far_radius)
     shutil.rmtree(case / "constant" / "polyMesh")
     summary = write_wedge_polymesh(mesh, case / "constant" / "polyMesh")
 
@@ -265,6 +266,12 @@ def make_shell_case(case, *, stretch: float | None = None, pressure: float | Non
     for zone in ("plasma", "cytosol", "membrane"):
         _sub(case / "constant" / "transportProperties", rf"{zone}(\s*)\{{\s*mu [^;]+;",
              rf"{zone}\1{{ mu {float(mu[zone])!r};")
+    # every converged step is written and the last two kept: the final state is on disk whatever
+    # step the run ends with (an adjustable write time can be stepped over by a retried step)
+    control = case / "system" / "controlDict"
+    _sub(control, r"writeControl\s+[^;]+;", "writeControl    timeStep;")
+    _sub(control, r"writeInterval\s+[^;]+;", "writeInterval   1;")
+    _sub(control, r"purgeWrite\s+[^;]+;", "purgeWrite      2;")
     fv = case / "system" / "fvSolution"
     _sub(fv, r"(\nRBC\s*\{)", r"\1\n    conserveVolume      no;   // the shell's enclosed volume must change")
     _sub(fv, r"outerTolerance\s+[^;]+;", f"outerTolerance      {outer_tolerance!r};")
@@ -309,7 +316,8 @@ def _interface_points(mesh, zone_a: str, zone_b: str) -> np.ndarray:
 
 def time_directories(case) -> list[Path]:
     case = Path(case)
-    dirs = [p for p in case.iterdir() if p.is_dir() and re.fullmatch(r"[0-9.eE+-]+", p.name)]
+    dirs = [p for p in case.iterdir()
+            if p.is_dir() and re.fullmatch(r"[0-9.eE+-]+", p.name) and (p / "U").is_file()]
     return sorted(dirs, key=lambda p: float(p.name))
 
 
@@ -322,7 +330,12 @@ def measure_shell(case, time: str | None = None) -> ShellShape:
     if time is None:
         time = time_directories(case)[-1].name
     moved = case / time / "polyMesh" / "points"
-    points = read_points(moved) if moved.is_file() else mesh.points
+    if moved.is_file():
+        points = read_points(moved)
+    elif float(time) == 0:
+        points = mesh.points
+    else:
+        raise FileNotFoundError(f"{moved}: no mesh written at time {time}")
     outer = _interface_points(mesh, "membrane_0", "plasma")
     inner = _interface_points(mesh, "membrane_0", "cytosol_0")
     # centre: the mean axial position of the two axis points of the outer surface

@@ -1,0 +1,219 @@
+"""Remesh an rbcFoam case around its current membranes, keeping the membranes' state.
+
+When the moving mesh's quality crosses the scene's limits, rbcFoam writes the time and stops with
+status ``remesh``. The flow is quasi-steady Stokes, so the only state of the run is in the membranes:
+their positions, the deformation gradient F of each membrane cell and the reference positions of
+the membrane points (plus each cell's target volume, ``constant/redCellVolumes0``, which does not
+change). So a remesh:
+
+1. reads each membrane's current outer and inner surface (ordered meridian polylines, axis to axis)
+   and meshes the capillary afresh around them with the same band of ``membrane_layers`` quads: the
+   membrane's surface points are kept exactly, its interior layer points are re-interpolated
+   straight across (they were, to round-off, before);
+2. maps F (new membrane cell <- nearest old membrane cell of the same red cell), the reference
+   positions of membrane points (nearest old point, shifted by the same displacement), and U, p as
+   the initial guess of the next step (nearest old cell);
+3. moves the old mesh and every time directory before the current one into
+   ``history/remesh-N/`` (a case of its own: nothing computed is lost), makes the new mesh the
+   case's ``constant/polyMesh`` and writes the current time's fields on it.
+
+Each remesh is one line of ``postProcessing/rbcFoam/remeshes.csv``.
+"""
+
+from __future__ import annotations
+
+import re
+import shutil
+import time
+from pathlib import Path
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+from . import layout
+from .case import write_templates
+from .errors import FoamrbcError
+from .foam.fields import read_internal_field
+from .mesh.measure import PolyMesh, read_points, read_polymesh
+from .mesh.meridian import MembraneContours, mesh_meridian
+from .mesh.polymesh import write_wedge_polymesh
+
+REMESH_LOG = Path("postProcessing") / "rbcFoam" / "remeshes.csv"
+_TIME = re.compile(r"^[0-9.eE+-]+$")
+
+
+def _faces_between(mesh: PolyMesh, zone_a: str, zone_b: str) -> np.ndarray:
+    n_cells = int(mesh.owner.max()) + 1
+    a, b = np.zeros(n_cells, bool), np.zeros(n_cells, bool)
+    a[mesh.cell_zones[zone_a]] = True
+    b[mesh.cell_zones[zone_b]] = True
+    own, nei = mesh.owner[: len(mesh.neighbour)], mesh.neighbour
+    return np.flatnonzero((a[own] & b[nei]) | (b[own] & a[nei]))
+
+
+def _meridian_chain(mesh: PolyMesh, points: np.ndarray, faces: np.ndarray) -> np.ndarray:
+    """The (x, r) polyline of a surface of side faces, ordered from its front (high-x) axis end,
+    the orientation of ``membrane_contours``."""
+    offsets = np.concatenate([[0], np.cumsum(mesh.face_sizes)])
+    r = np.hypot(points[:, 1], points[:, 2])
+    on_axis = r < 1e-9 * np.ptp(points[:, 0])
+    neighbours: dict[int, list[int]] = {}
+    for face in faces:
+        pts = mesh.face_points[offsets[face]:offsets[face + 1]]
+        # one node per meridian position: the +z copy of a wedge pair, or the axis point
+        nodes = [int(p) for p in pts if points[p, 2] > 0 or on_axis[p]]
+        if len(nodes) != 2:
+            raise FoamrbcError(f"face {face} of a membrane surface is not a wedge side face")
+        a, b = nodes
+        neighbours.setdefault(a, []).append(b)
+        neighbours.setdefault(b, []).append(a)
+    ends = [n for n, nb in neighbours.items() if len(nb) == 1]
+    if len(ends) != 2 or not all(on_axis[e] for e in ends):
+        raise FoamrbcError("a membrane surface is not one open polyline from axis to axis")
+    chain = [max(ends, key=lambda n: points[n, 0])]
+    previous = -1
+    while len(chain) < len(neighbours):
+        step = [n for n in neighbours[chain[-1]] if n != previous]
+        previous = chain[-1]
+        chain.append(step[0])
+    xr = np.column_stack([points[chain, 0], r[chain]])
+    xr[[0, -1], 1] = 0.0
+    return xr
+
+
+def membrane_surfaces(mesh: PolyMesh, points: np.ndarray, k: int) -> MembraneContours:
+    """Red cell k's current membrane as paired outer/inner polylines."""
+    outer = _meridian_chain(mesh, points, _faces_between(mesh, f"membrane_{k}", "plasma"))
+    inner = _meridian_chain(mesh, points, _faces_between(mesh, f"membrane_{k}", f"cytosol_{k}"))
+    if len(outer) != len(inner):
+        raise FoamrbcError(f"membrane_{k}: outer and inner surfaces have {len(outer)} and {len(inner)} "
+                           "nodes; the membrane band is not structured")
+    return MembraneContours(outer, inner, f"cell {k}")
+
+
+def _cell_centres(mesh: PolyMesh, points: np.ndarray) -> np.ndarray:
+    """Mean of each cell's points: enough to pair cells of two meshes of the same geometry."""
+    offsets = np.concatenate([[0], np.cumsum(mesh.face_sizes)])
+    n_cells = int(mesh.owner.max()) + 1
+    total = np.zeros((n_cells, 3))
+    count = np.zeros(n_cells)
+    for side in (mesh.owner, mesh.neighbour):
+        for face, cell in enumerate(side):
+            pts = mesh.face_points[offsets[face]:offsets[face + 1]]
+            total[cell] += points[pts].sum(0)
+            count[cell] += len(pts)
+    return total / count[:, None]
+
+
+def _zone_points(mesh: PolyMesh, zone: str) -> np.ndarray:
+    offsets = np.concatenate([[0], np.cumsum(mesh.face_sizes)])
+    cells = np.zeros(int(mesh.owner.max()) + 1, bool)
+    cells[mesh.cell_zones[zone]] = True
+    faces = np.flatnonzero(cells[mesh.owner] | np.concatenate(
+        [cells[mesh.neighbour], np.zeros(len(mesh.owner) - len(mesh.neighbour), bool)]))
+    return np.unique(np.concatenate([mesh.face_points[offsets[f]:offsets[f + 1]] for f in faces]))
+
+
+def _replace_internal_field(text: str, kind: str, values: np.ndarray) -> str:
+    rows = "\n".join("(" + " ".join(f"{v:.15g}" for v in row) + ")" if values.ndim > 1 else f"{row:.15g}"
+                     for row in values)
+    entry = f"internalField   nonuniform List<{kind}>\n{len(values)}\n(\n{rows}\n)\n;"
+    return re.sub(r"internalField\s+(uniform\s+[^;]*|nonuniform\s+List<\w+>\s*\d+\s*\(.*?\n\)\s*);",
+                  lambda _: entry, text, count=1, flags=re.S)
+
+
+def _tensor_field(values: np.ndarray) -> str:
+    body = "\n".join("(" + " ".join(f"{v:.15g}" for v in row) + ")" for row in values)
+    return ("FoamFile { version 2.0; format ascii; class volTensorField; object F; }\n"
+            "dimensions [0 0 0 0 0 0 0];\n"
+            f"internalField nonuniform List<tensor> {len(values)}\n(\n{body}\n)\n;\n"
+            'boundaryField { ".*" { type zeroGradient; } front { type wedge; } back { type wedge; } }\n')
+
+
+def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
+    """Remesh ``case`` at its time directory ``time_name``; return a summary of the remesh."""
+    started = time.perf_counter()
+    case = Path(case)
+    now = case / time_name
+    old = read_polymesh(case / "constant" / "polyMesh")
+    moved = now / "polyMesh" / "points"
+    points = read_points(moved) if moved.is_file() else old.points
+    n_red = scene["cells"]["count"]
+    contours = [membrane_surfaces(old, points, k) for k in range(n_red)]
+
+    win = layout.window(scene)
+    mesh_cfg = scene["mesh"]
+    try:
+        meridian = mesh_meridian(layout.capillary_profile(scene), contours, win.x_min, win.x_max,
+                                 size=mesh_cfg["size_um"] * layout.UM,
+                                 membrane_layers=mesh_cfg["membrane_layers"], gap_cells=mesh_cfg["gap_cells"])
+    except ValueError as exc:
+        raise FoamrbcError(f"cannot remesh {case} at t = {time_name}: {exc}") from exc
+    staging = case / ".foamrbc" / "remesh"
+    shutil.rmtree(staging, ignore_errors=True)
+    write_wedge_polymesh(meridian, staging / "polyMesh", wedge_angle_deg=mesh_cfg["wedge_angle_deg"])
+    new = read_polymesh(staging / "polyMesh")
+
+    old_centres, new_centres = _cell_centres(old, points), _cell_centres(new, new.points)
+    nearest = cKDTree(old_centres).query(new_centres)[1]
+    f_old = read_internal_field(now / "F") if (now / "F").is_file() else None
+    f_new = np.tile(np.eye(3).ravel(), (len(new_centres), 1))
+    reference_old = read_points(case / "constant" / "pointReference")
+    reference_new = new.points.copy()
+    for k in range(n_red):
+        zone = f"membrane_{k}"
+        old_cells, new_cells = old.cell_zones[zone], new.cell_zones[zone]
+        if f_old is not None:
+            pick = cKDTree(old_centres[old_cells]).query(new_centres[new_cells])[1]
+            f_new[new_cells] = f_old[old_cells[pick]]
+        old_pts, new_pts = _zone_points(old, zone), _zone_points(new, zone)
+        pick = old_pts[cKDTree(points[old_pts]).query(new.points[new_pts])[1]]
+        reference_new[new_pts] = reference_old[pick] + (new.points[new_pts] - points[pick])
+
+    n_done = sum(1 for _ in (case / "history").glob("remesh-*")) if (case / "history").is_dir() else 0
+    archive = case / "history" / f"remesh-{n_done + 1}"
+    (archive / "constant").mkdir(parents=True)
+    shutil.copytree(case / "constant" / "polyMesh", archive / "constant" / "polyMesh")
+    shutil.copytree(case / "system", archive / "system")
+    for t in sorted((p for p in case.iterdir() if p.is_dir() and _TIME.match(p.name)), key=lambda p: float(p.name)):
+        if float(t.name) < float(time_name) and t.name != "0":
+            shutil.move(str(t), archive / t.name)
+        elif t.name == time_name:
+            shutil.copytree(t, archive / t.name)
+
+    shutil.rmtree(case / "constant" / "polyMesh")
+    shutil.move(str(staging / "polyMesh"), case / "constant" / "polyMesh")
+    write_wedge_reference(case, reference_new)
+    write_templates(scene, case, "0")  # 0/U, 0/p: boundary conditions on the new mesh's patches
+
+    fields = {name: read_internal_field(now / name, n_cells=len(old_centres)) for name in ("U", "p")}
+    for entry in list(now.iterdir()):
+        if entry.name != "uniform":
+            shutil.rmtree(entry) if entry.is_dir() else entry.unlink()
+    (now / "U").write_text(_replace_internal_field((case / "0" / "U").read_text(), "vector", fields["U"][nearest]))
+    (now / "p").write_text(_replace_internal_field((case / "0" / "p").read_text(), "scalar", fields["p"][nearest]))
+    (now / "F").write_text(_tensor_field(f_new))
+
+    summary = {"time_s": float(time_name), "cells_before": len(old_centres), "cells_after": len(new_centres),
+               "seconds": round(time.perf_counter() - started, 2), "archive": str(archive.relative_to(case)),
+               "reason": reason}
+    log = case / REMESH_LOG
+    log.parent.mkdir(parents=True, exist_ok=True)
+    if not log.exists():
+        log.write_text("time_s,cells_before,cells_after,seconds,archive,reason\n")
+    with open(log, "a") as f:
+        f.write(f"{summary['time_s']:.12g},{summary['cells_before']},{summary['cells_after']},"
+                f"{summary['seconds']},{summary['archive']},\"{reason}\"\n")
+    return summary
+
+
+def write_wedge_reference(case: Path, reference: np.ndarray) -> None:
+    body = "\n".join(f"({x:.15g} {y:.15g} {z:.15g})" for x, y, z in reference)
+    (Path(case) / "constant" / "pointReference").write_text(
+        "FoamFile { version 2.0; format ascii; class vectorField; object pointReference; }\n"
+        f"{len(reference)}\n(\n{body}\n)\n")
+
+
+def remesh_count(case: Path) -> int:
+    log = Path(case) / REMESH_LOG
+    return max(0, len(log.read_text().splitlines()) - 1) if log.is_file() else 0
