@@ -76,7 +76,8 @@ def run_rbcfoam(case: Path, scene: dict, sync_interval_s: float = 2.0) -> Solver
     end_time = scene["time"]["end_s"]
     n_cells = scene["cells"]["count"]
 
-    bar = tqdm(total=end_time, desc="rbcFoam", unit=" s(sim)", file=sys.stderr, dynamic_ncols=True,
+    resumed = last_step(case)  # a resumed or remeshed run starts where the last one stopped
+    bar = tqdm(total=end_time, initial=resumed["time_s"] if resumed else 0.0, desc="rbcFoam", unit=" s(sim)", file=sys.stderr, dynamic_ncols=True,
                mininterval=1.0 if sys.stderr.isatty() else 30.0,
                bar_format="{l_bar}{bar}| t = {n:.4g}/{total:.4g} s [{elapsed}<{remaining}] {postfix}")
     stop_sync = threading.Event()

@@ -91,6 +91,17 @@ def membrane_surfaces(mesh: PolyMesh, points: np.ndarray, k: int) -> MembraneCon
     return MembraneContours(outer, inner, f"cell {k}")
 
 
+def _evenly_resampled(c: MembraneContours) -> MembraneContours:
+    """The same outer/inner polylines with their nodes evenly spaced along the outer arc length."""
+    seg = np.linalg.norm(np.diff(c.outer, axis=0), axis=1)
+    s = np.concatenate([[0], np.cumsum(seg)]) / seg.sum()
+    target = np.linspace(0, 1, len(s))
+    outer = np.column_stack([np.interp(target, s, c.outer[:, i]) for i in (0, 1)])
+    inner = np.column_stack([np.interp(target, s, c.inner[:, i]) for i in (0, 1)])
+    outer[[0, -1], 1] = inner[[0, -1], 1] = 0.0
+    return MembraneContours(outer, inner, c.name)
+
+
 def _cell_centres(mesh: PolyMesh, points: np.ndarray) -> np.ndarray:
     """Mean of each cell's points: enough to pair cells of two meshes of the same geometry."""
     offsets = np.concatenate([[0], np.cumsum(mesh.face_sizes)])
@@ -143,12 +154,23 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
 
     win = layout.window(scene)
     mesh_cfg = scene["mesh"]
+
+    def mesh_around(surfaces):
+        return mesh_meridian(layout.capillary_profile(scene), surfaces, win.x_min, win.x_max,
+                             size=mesh_cfg["size_um"] * layout.UM,
+                             membrane_layers=mesh_cfg["membrane_layers"], gap_cells=mesh_cfg["gap_cells"])
+
     try:
-        meridian = mesh_meridian(layout.capillary_profile(scene), contours, win.x_min, win.x_max,
-                                 size=mesh_cfg["size_um"] * layout.UM,
-                                 membrane_layers=mesh_cfg["membrane_layers"], gap_cells=mesh_cfg["gap_cells"])
-    except ValueError as exc:
-        raise FoamrbcError(f"cannot remesh {case} at t = {time_name}: {exc}") from exc
+        meridian = mesh_around(contours)
+    except (ValueError, RuntimeError) as first:
+        # a membrane whose nodes have bunched up (a compressed rim, a stretched rear) can defeat the
+        # mesher; the same surfaces resampled evenly along their length usually mesh. The material
+        # state then moves by at most half a node spacing (F and references follow by nearest cell).
+        try:
+            meridian = mesh_around([_evenly_resampled(c) for c in contours])
+        except (ValueError, RuntimeError) as exc:
+            raise FoamrbcError(f"cannot remesh {case} at t = {time_name}: {first}; with evenly resampled "
+                               f"membranes: {exc}. Everything computed so far is kept.") from exc
     staging = case / ".foamrbc" / "remesh"
     shutil.rmtree(staging, ignore_errors=True)
     write_wedge_polymesh(meridian, staging / "polyMesh", wedge_angle_deg=mesh_cfg["wedge_angle_deg"])

@@ -1,7 +1,6 @@
 """rbcFoam end to end on the smoke scene, and its refusals of bad case files.
 
-The verification cases of the rbcFoam issue (balanced forces, Yeoh shell inflation, relaxation,
-straight-capillary parachute) are not here yet: see docs/rbcFoam.md, "Status".
+The verification cases against exact answers are in test_rbcfoam_verification.py.
 """
 
 from __future__ import annotations

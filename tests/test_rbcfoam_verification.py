@@ -7,13 +7,19 @@ chosen meshes are in benchmarks/ and docs/rbcFoam.md.
 from __future__ import annotations
 
 import csv
+import math
 import re
 import shutil
 
 import pytest
 
+from foamrbc.case import make_case
+from foamrbc.cli import main as cli
 from foamrbc.foam import build, run_program
 from foamrbc.foam.build import built_env
+from foamrbc.layout import UM, flow_rate
+from foamrbc.remesh import remesh_count
+from foamrbc.scene import load_scene, resolve
 from foamrbc.verification.relaxation import write_stretched_cell
 from foamrbc.verification.sphere import measure_at_rest, write_prestressed_sphere
 
@@ -74,3 +80,35 @@ def _set_control(case, key, value):
     text, n = re.subn(rf"^{key}\s+[^;]+;", f"{key} {value};", path.read_text(), flags=re.M)
     assert n == 1, key
     path.write_text(text)
+
+
+def test_seed_cell_in_a_straight_capillary_reaches_a_steady_parachute(tmp_path):
+    # cases/parachute.yaml on its coarse level (0.7 um plasma cells, steps up to 2 ms), 60 ms: the
+    # moving mesh degrades as the cell deforms, so `foamrbc run` remeshes on the way. The mesh and
+    # step convergence (0.7/0.5 um, 2/1 ms) is benchmarks/rbcfoam_parachute_convergence.py's.
+    raw = load_scene("parachute")
+    base_dir = raw.pop("_base_dir", None)
+    raw["mesh"]["size_um"] = 0.7
+    raw["time"].update({"end_s": 0.06, "max_dt_s": 2e-3, "write_interval_s": 0.02})
+    scene = resolve(raw, base_dir=base_dir)
+    case = tmp_path / "parachute"
+    make_case(scene, case, progress=lambda *_: None)
+    assert cli(["run", str(case)]) == 0
+    rows = _steps(case)
+    last = rows[-1]
+    assert float(last["time_s"]) == pytest.approx(0.06)
+    # remeshed at least once, each remesh logged, the old meshes kept
+    remeshes = remesh_count(case)
+    assert remeshes >= 1 and len(list((case / "history").glob("remesh-*"))) == remeshes
+    # the window for the steady parachute (the seed reports 0.55) ...
+    ratio = float(last["aspect_ratio_0"])
+    assert 0.4 < ratio < 0.8
+    # ... steady: L/D changed by less than 1 % over the last 10 ms (measured ~0.5 %)
+    earlier = min(rows, key=lambda r: abs(float(r["time_s"]) - 0.05))
+    assert abs(ratio / float(earlier["aspect_ratio_0"]) - 1) < 0.01
+    # the cell runs ahead of the mean plasma velocity Q / (pi R^2)
+    radius = scene["capillary"]["radius_um"] * UM
+    assert float(last["velocity_x_m_s_0"]) > flow_rate(scene) / (math.pi * radius**2)
+    # the volume is restored each step by a dilation (conserveVolume yes); the restoring factor stays
+    # below 1e-3 per step, remeshes included, so the shape is not being inflated or crushed
+    assert max(abs(float(r["volume_correction_0"])) for r in rows) < 1e-3

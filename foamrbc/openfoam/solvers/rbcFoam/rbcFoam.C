@@ -50,11 +50,15 @@ void writeStatus(const Time& runTime, const word& state, const string& reason)
         << reason.c_str() << endl;
 }
 
-bool finiteField(const volVectorField& U, const volScalarField& p)
+//- False for NaN/inf, or a velocity so far above the flow's scale that the
+//  iteration is running away (evaluating the stress of such a state would
+//  overflow and trap)
+bool finiteField(const volVectorField& U, const volScalarField& p, scalar velocityScale)
 {
     for (const vector& u : U.primitiveField())
     {
         if (!std::isfinite(u.x()) || !std::isfinite(u.y()) || !std::isfinite(u.z())) return false;
+        if (mag(u) > 1e4*velocityScale) return false;
     }
     for (const scalar v : p.primitiveField())
     {
@@ -96,6 +100,15 @@ int main(int argc, char *argv[])
         const volVectorField U0("U0", U);
         const volScalarField p0("p0", p);
 
+        // Land on the end time: a last step of up to 1.5 deltaT rather than
+        // stopping short of it (Time::run stops within half a step)
+        {
+            const scalar remaining = runTime.endTime().value() - runTime.value();
+            if (remaining < 1.5*runTime.deltaTValue())
+            {
+                runTime.setDeltaT(remaining, false);
+            }
+        }
         runTime++;
         Info<< "Time = " << runTime.timeName() << "  deltaT = "
             << runTime.deltaTValue() << endl;
@@ -158,7 +171,7 @@ int main(int argc, char *argv[])
                     << " change " << change << " U residual " << info.momentumResidual
                     << " p residual " << info.pressureResidual << endl;
             }
-            if (!finiteField(U, p))
+            if (!finiteField(U, p, velocityScale))
             {
                 break;
             }
@@ -182,7 +195,7 @@ int main(int argc, char *argv[])
         if (!converged)
         {
             const scalar dt = runTime.deltaTValue();
-            const bool diverged = !finiteField(U, p);
+            const bool diverged = !finiteField(U, p, velocityScale);
             const label lastOuter = min(outer, nOuterMax);
             mesh.movePoints(points0);
             U = U0;
@@ -193,7 +206,7 @@ int main(int argc, char *argv[])
                 writeStatus
                 (
                     runTime, "diverged",
-                    string(diverged ? "NaN in the solution" : "outer iterations did not converge")
+                    string(diverged ? "NaN or a runaway velocity in the solution" : "outer iterations did not converge")
                   + " with deltaT = " + Foam::name(dt)
                   + (adaptive ? " (minDeltaT reached)" : " (adjustTimeStep off)")
                 );
