@@ -119,6 +119,7 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
     if scene["physics"]["frame"] == "camera":
         print(f"{case}: note: the camera frame is not implemented yet; the mesh stays in the lab frame "
               "(standard ALE) and the run stops when the cells reach the end of the window", file=sys.stderr)
+    from .post.results import ResultsWriter
     from .remesh import remesh
 
     last_remesh = None
@@ -132,6 +133,7 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
                 f"rbcFoam asked for a remesh at t = {latest.name} s again, right after remeshing there "
                 f"({outcome.reason}); the new mesh is no better. Everything computed so far is kept.")
         summary = remesh(case, scene, latest.name, outcome.reason)
+        ResultsWriter(case).add_remesh_event(float(latest.name), outcome.reason)
         last_remesh = float(latest.name)
         print(f"{case}: remeshed at t = {latest.name} s ({outcome.reason}): {summary['cells_before']} -> "
               f"{summary['cells_after']} cells in {summary['seconds']} s; old mesh and times in "

@@ -11,13 +11,16 @@ import math
 import re
 import shutil
 
+import numpy as np
 import pytest
 
 from foamrbc.case import make_case
 from foamrbc.cli import main as cli
 from foamrbc.foam import build, run_program
 from foamrbc.foam.build import built_env
+from foamrbc.foam.fields import read_internal_field
 from foamrbc.layout import UM, flow_rate
+from foamrbc.post import load
 from foamrbc.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
 from foamrbc.verification.relaxation import write_stretched_cell
@@ -100,6 +103,8 @@ def test_seed_cell_in_a_straight_capillary_reaches_a_steady_parachute(tmp_path):
     # remeshed at least once, each remesh logged, the old meshes kept
     remeshes = remesh_count(case)
     assert remeshes >= 1 and len(list((case / "history").glob("remesh-*"))) == remeshes
+    results = load(case)
+    assert len(results.remesh_events) == remeshes and results.n_steps == len(rows)
     # the issue's window for the steady parachute (the seed reports 0.55) ...
     ratio = float(last["aspect_ratio_0"])
     assert 0.4 < ratio < 0.8
@@ -112,3 +117,40 @@ def test_seed_cell_in_a_straight_capillary_reaches_a_steady_parachute(tmp_path):
     # the volume is restored each step by a dilation (conserveVolume yes); the restoring factor stays
     # below 1e-3 per step, remeshes included, so the shape is not being inflated or crushed
     assert max(abs(float(r["volume_correction_0"])) for r in rows) < 1e-3
+
+
+def _fluid_membrane_poiseuille_error(root, size_um: float) -> float:
+    """Relative L2 error of U_x against the parabola within 4 um of a fluid-like cell (one step)."""
+    raw = load_scene("smoke")
+    base_dir = raw.pop("_base_dir", None)
+    raw["fluid"]["cytosol_viscosity_Pa_s"] = raw["fluid"]["plasma_viscosity_Pa_s"]
+    raw["membrane"].update({"shear_modulus_Pa": 56.5e-6, "yeoh_C_Pa": 0.0})
+    raw["mesh"]["size_um"] = size_um
+    raw["time"].update({"end_s": 1e-4, "dt_s": 1e-4, "max_dt_s": 1e-4, "write_interval_s": 1e-4})
+    scene = resolve(raw, base_dir=base_dir)
+    case = root / f"fluid-membrane-{size_um:g}"
+    make_case(scene, case, progress=lambda *_: None)
+    run_program("rbcFoam", case, env=built_env())
+    run_program("postProcess", case, ["-func", "writeCellCentres", "-latestTime"], env=built_env())
+    last = max((p for p in case.iterdir() if p.is_dir() and re.fullmatch(r"[0-9.e+-]+", p.name)),
+               key=lambda p: float(p.name))
+    centres = read_internal_field(last / "C")
+    u = read_internal_field(last / "U", n_cells=len(centres))
+    radius = scene["capillary"]["radius_um"] * UM
+    u_mean = flow_rate(scene) / (math.pi * radius**2)
+    exact = 2 * u_mean * (1 - (np.hypot(centres[:, 1], centres[:, 2]) / radius) ** 2)
+    near = np.abs(centres[:, 0]) < 4 * UM
+    return float(np.linalg.norm(u[near, 0] - exact[near]) / np.linalg.norm(exact[near]))
+
+
+def test_fluid_like_membrane_leaves_the_poiseuille_parabola(tmp_path):
+    # the smoke geometry (R = 3 um, a 2 um cell) with equal viscosities everywhere and a membrane a
+    # million times softer than the seed's: one step of rbcFoam must be plain Poiseuille flow
+    # through the whole domain, cell included. Measured: relative L2 error 0.98 % at 0.6 um cells,
+    # 0.61 % at 0.3 um (the largest local errors, 5 % and 1.7 % of the mean velocity, sit in the
+    # unstructured cells next to the axis)
+    coarse = _fluid_membrane_poiseuille_error(tmp_path, 0.6)
+    fine = _fluid_membrane_poiseuille_error(tmp_path, 0.3)
+    # the issue's 1 %, on the finer mesh; and the error falls with the mesh size
+    assert fine < 0.01
+    assert fine < 0.8 * coarse
