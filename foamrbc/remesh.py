@@ -13,9 +13,12 @@ change). So a remesh:
 2. maps F (new membrane cell <- nearest old membrane cell of the same red cell), the reference
    positions of membrane points (nearest old point, shifted by the same displacement), and U, p as
    the initial guess of the next step (nearest old cell);
-3. moves the old mesh and every time directory before the current one into
-   ``history/remesh-N/`` (a case of its own: nothing computed is lost), makes the new mesh the
-   case's ``constant/polyMesh`` and writes the current time's fields on it.
+3. copies the old constant/, system/, 0/ and the current time, and moves every earlier time
+   directory, into ``history/remesh-N/`` (a case of its own: nothing computed is lost), makes the
+   new mesh the case's ``constant/polyMesh`` and writes the current time's fields on it.
+
+A kill *during* a remesh (about a second) can leave the case half-converted; the archive then
+still holds the complete state before it.
 
 Each remesh is one line of ``postProcessing/rbcFoam/remeshes.csv``.
 """
@@ -194,11 +197,13 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
 
     n_done = sum(1 for _ in (case / "history").glob("remesh-*")) if (case / "history").is_dir() else 0
     archive = case / "history" / f"remesh-{n_done + 1}"
-    (archive / "constant").mkdir(parents=True)
-    shutil.copytree(case / "constant" / "polyMesh", archive / "constant" / "polyMesh")
-    shutil.copytree(case / "system", archive / "system")
+    archive.mkdir(parents=True)
+    for part in ("constant", "system", "0"):  # a case of its own: mesh, reference, properties, BCs
+        shutil.copytree(case / part, archive / part)
     for t in sorted((p for p in case.iterdir() if p.is_dir() and _TIME.match(p.name)), key=lambda p: float(p.name)):
-        if float(t.name) < float(time_name) and t.name != "0":
+        if t.name == "0":
+            continue
+        if float(t.name) < float(time_name):
             shutil.move(str(t), archive / t.name)
         elif t.name == time_name:
             shutil.copytree(t, archive / t.name)
