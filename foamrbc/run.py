@@ -113,6 +113,40 @@ def _run_simple_foam(case: Path, scene: dict) -> None:
         bar.close()
 
 
+def _complete(time_dir: Path, n_cells: int, n_points: int) -> bool:
+    """Whether a written time can be restarted from: U and p (and moved points) read in full."""
+    from .foam.fields import read_internal_field
+    from .mesh.measure import read_points
+
+    try:
+        for name in ("U", "p"):
+            if len(read_internal_field(time_dir / name, n_cells=n_cells)) != n_cells:
+                return False
+        points = time_dir / "polyMesh" / "points"
+        return not points.exists() or len(read_points(points)) == n_points
+    except (OSError, ValueError):
+        return False
+
+
+def set_aside_incomplete_times(case: Path) -> list[str]:
+    """Move written times that a kill cut short to ``history/incomplete-T`` (newest first, until a
+    complete one), so that rbcFoam restarts from the last complete time. Returns their names."""
+    owner = (case / "constant" / "polyMesh" / "owner").read_text(errors="replace")
+    m = re.search(r"nCells:\s*(\d+)\s+nFaces", owner)
+    n_points = re.search(r"nPoints:\s*(\d+)", owner)
+    if not m or not n_points:
+        return []
+    moved = []
+    for t in reversed(_time_dirs(case)):
+        if float(t.name) == 0 or _complete(t, int(m.group(1)), int(n_points.group(1))):
+            break
+        target = case / "history" / f"incomplete-{t.name}"
+        target.parent.mkdir(exist_ok=True)
+        shutil.move(str(t), target)
+        moved.append(t.name)
+    return moved
+
+
 def _run_cells(case: Path, scene: dict, marker: Path) -> None:
     from .rbcfoam_run import run_rbcfoam
 
@@ -122,6 +156,9 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
     from .post.results import ResultsWriter
     from .remesh import remesh
 
+    for name in set_aside_incomplete_times(case):
+        print(f"{case}: time {name} was cut short (killed while writing?); set aside in "
+              f"history/incomplete-{name}, resuming from the time before", file=sys.stderr)
     last_remesh = None
     while True:
         outcome = run_rbcfoam(case, scene)
