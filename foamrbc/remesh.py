@@ -36,7 +36,7 @@ from scipy.spatial import cKDTree
 from . import layout
 from .case import write_templates
 from .errors import FoamrbcError
-from .foam.fields import read_internal_field
+from .foam.fields import read_internal_field, write_tensor_field, write_vector_list
 from .mesh.measure import PolyMesh, read_points, read_polymesh
 from .mesh.meridian import MembraneContours, mesh_meridian
 from .mesh.polymesh import write_wedge_polymesh
@@ -136,14 +136,6 @@ def _replace_internal_field(text: str, kind: str, values: np.ndarray) -> str:
                   lambda _: entry, text, count=1, flags=re.S)
 
 
-def _tensor_field(values: np.ndarray) -> str:
-    body = "\n".join("(" + " ".join(f"{v:.15g}" for v in row) + ")" for row in values)
-    return ("FoamFile { version 2.0; format ascii; class volTensorField; object F; }\n"
-            "dimensions [0 0 0 0 0 0 0];\n"
-            f"internalField nonuniform List<tensor> {len(values)}\n(\n{body}\n)\n;\n"
-            'boundaryField { ".*" { type zeroGradient; } front { type wedge; } back { type wedge; } }\n')
-
-
 def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
     """Remesh ``case`` at its time directory ``time_name``; return a summary of the remesh."""
     started = time.perf_counter()
@@ -163,6 +155,7 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
                              size=mesh_cfg["size_um"] * layout.UM,
                              membrane_layers=mesh_cfg["membrane_layers"], gap_cells=mesh_cfg["gap_cells"])
 
+    resampled = False
     try:
         meridian = mesh_around(contours)
     except (ValueError, RuntimeError) as first:
@@ -171,6 +164,7 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
         # state then moves by at most half a node spacing (F and references follow by nearest cell).
         try:
             meridian = mesh_around([_evenly_resampled(c) for c in contours])
+            resampled = True
         except (ValueError, RuntimeError) as exc:
             raise FoamrbcError(f"cannot remesh {case} at t = {time_name}: {first}; with evenly resampled "
                                f"membranes: {exc}. Everything computed so far is kept.") from exc
@@ -210,7 +204,7 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
 
     shutil.rmtree(case / "constant" / "polyMesh")
     shutil.move(str(staging / "polyMesh"), case / "constant" / "polyMesh")
-    write_wedge_reference(case, reference_new)
+    write_vector_list(case / "constant" / "pointReference", "pointReference", reference_new)
     write_templates(scene, case, "0")  # 0/U, 0/p: boundary conditions on the new mesh's patches
 
     fields = {name: read_internal_field(now / name, n_cells=len(old_centres)) for name in ("U", "p")}
@@ -219,26 +213,19 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
             shutil.rmtree(entry) if entry.is_dir() else entry.unlink()
     (now / "U").write_text(_replace_internal_field((case / "0" / "U").read_text(), "vector", fields["U"][nearest]))
     (now / "p").write_text(_replace_internal_field((case / "0" / "p").read_text(), "scalar", fields["p"][nearest]))
-    (now / "F").write_text(_tensor_field(f_new))
+    write_tensor_field(now / "F", f_new)
 
     summary = {"time_s": float(time_name), "cells_before": len(old_centres), "cells_after": len(new_centres),
                "seconds": round(time.perf_counter() - started, 2), "archive": str(archive.relative_to(case)),
-               "reason": reason}
+               "resampled": resampled, "reason": reason}
     log = case / REMESH_LOG
     log.parent.mkdir(parents=True, exist_ok=True)
     if not log.exists():
-        log.write_text("time_s,cells_before,cells_after,seconds,archive,reason\n")
+        log.write_text("time_s,cells_before,cells_after,seconds,archive,resampled,reason\n")
     with open(log, "a") as f:
         f.write(f"{summary['time_s']:.12g},{summary['cells_before']},{summary['cells_after']},"
-                f"{summary['seconds']},{summary['archive']},\"{reason}\"\n")
+                f"{summary['seconds']},{summary['archive']},{int(resampled)},\"{reason}\"\n")
     return summary
-
-
-def write_wedge_reference(case: Path, reference: np.ndarray) -> None:
-    body = "\n".join(f"({x:.15g} {y:.15g} {z:.15g})" for x, y, z in reference)
-    (Path(case) / "constant" / "pointReference").write_text(
-        "FoamFile { version 2.0; format ascii; class vectorField; object pointReference; }\n"
-        f"{len(reference)}\n(\n{body}\n)\n")
 
 
 def remesh_count(case: Path) -> int:

@@ -30,3 +30,20 @@ def read_internal_field(path: Path | str, n_cells: int | None = None) -> np.ndar
         raise ValueError(f"{path}: uniform internalField; pass n_cells")
     value = np.array(m.group(1).strip("()").split(), dtype=float)
     return np.tile(value, (n_cells, 1)) if value.size > 1 else np.full(n_cells, value[0])
+
+
+def write_vector_list(path: Path | str, obj: str, values: np.ndarray) -> None:
+    """Write an (N, 3) array as an OpenFOAM ``vectorField`` file (e.g. ``constant/pointReference``)."""
+    body = "\n".join(f"({x:.15g} {y:.15g} {z:.15g})" for x, y, z in values)
+    Path(path).write_text(f"FoamFile {{ version 2.0; format ascii; class vectorField; object {obj}; }}\n"
+                          f"{len(values)}\n(\n{body}\n)\n")
+
+
+def write_tensor_field(path: Path | str, values: np.ndarray) -> None:
+    """Write an (N, 9) array as a dimensionless ``volTensorField`` (the membrane's F) on a wedge case."""
+    body = "\n".join("(" + " ".join(f"{v:.15g}" for v in row) + ")" for row in values)
+    Path(path).write_text(
+        f"FoamFile {{ version 2.0; format ascii; class volTensorField; object {Path(path).name}; }}\n"
+        "dimensions [0 0 0 0 0 0 0];\n"
+        f"internalField nonuniform List<tensor> {len(values)}\n(\n{body}\n)\n;\n"
+        'boundaryField { ".*" { type zeroGradient; } front { type wedge; } back { type wedge; } }\n')

@@ -23,7 +23,8 @@ from foamrbc.mesh.meridian import MembraneContours, membrane_contours, mesh_meri
 from foamrbc.mesh.polymesh import write_wedge_polymesh
 from foamrbc.scene import resolve
 from foamrbc.verification.controls import set_rbc_controls
-from foamrbc.verification.sphere import _membrane_points, _write_vector_field
+from foamrbc.foam.fields import write_vector_list
+from foamrbc.verification.sphere import _membrane_points
 
 UM = 1e-6
 
@@ -70,7 +71,7 @@ def write_stretched_cell(case: Path, *, stretch: float = 1.2, tube_radius: float
     reference = poly.points.copy()
     # the inverse map: x / s axially, r sqrt(s) radially (y and z scale together on the wedge)
     reference[points] *= np.array([1 / stretch, np.sqrt(stretch), np.sqrt(stretch)])
-    _write_vector_field(case / "constant" / "pointReference", "vectorField", "pointReference", reference)
+    write_vector_list(case / "constant" / "pointReference", "pointReference", reference)
     set_rbc_controls(case, {"conserveVolume": conserve_volume})
     return StretchedCell(case, stretch, _aspect_ratio(rest.outer), _aspect_ratio(stretched.outer))
 

@@ -23,7 +23,7 @@ import numpy as np
 from foamrbc.case import make_case
 from foamrbc.foam import run_program
 from foamrbc.foam.build import built_env
-from foamrbc.foam.fields import read_internal_field
+from foamrbc.foam.fields import read_internal_field, write_tensor_field, write_vector_list
 from foamrbc.geometry import ConstantProfile
 from foamrbc.geometry.cells import RBCShape
 from foamrbc.mesh.measure import read_polymesh
@@ -105,7 +105,7 @@ def write_prestressed_sphere(case: Path, *, radius: float = 2 * UM, stretch: flo
     rho = np.linalg.norm(poly.points[points], axis=1)
     reference = poly.points.copy()
     reference[points] *= (_reference_radius(rho, radius, stretch) / rho)[:, None]
-    _write_vector_field(case / "constant" / "pointReference", "vectorField", "pointReference", reference)
+    write_vector_list(case / "constant" / "pointReference", "pointReference", reference)
 
     if exact_prestress:
         run_program("postProcess", case, ["-func", "writeCellCentres", "-time", "0"], env=built_env())
@@ -119,7 +119,7 @@ def write_prestressed_sphere(case: Path, *, radius: float = 2 * UM, stretch: flo
         # equal-biaxial stretch λ in the membrane plane, 1/λ² along the normal
         grad[membrane_cells] = (lam[:, None, None] * np.eye(3)
                                 + (lam**-2 - lam)[:, None, None] * e_r[:, :, None] * e_r[:, None, :])
-        _write_tensor_field(case / "0" / "F", grad.reshape(-1, 9))
+        write_tensor_field(case / "0" / "F", grad.reshape(-1, 9))
 
     set_rbc_controls(case, {"conserveVolume": False})
     return PrestressedSphere(case, radius, thickness, stretch,
@@ -165,17 +165,3 @@ def _membrane_points(poly, membrane_cells) -> np.ndarray:
         if any(c in cells for c in sides):
             found.update(poly.face_points[offsets[face]:offsets[face + 1]].tolist())
     return np.array(sorted(found))
-
-
-def _write_vector_field(path: Path, cls: str, obj: str, values: np.ndarray) -> None:
-    body = "\n".join(f"({x:.15g} {y:.15g} {z:.15g})" for x, y, z in values)
-    path.write_text(f"FoamFile {{ version 2.0; format ascii; class {cls}; object {obj}; }}\n"
-                    f"{len(values)}\n(\n{body}\n)\n")
-
-
-def _write_tensor_field(path: Path, values: np.ndarray) -> None:
-    body = "\n".join("(" + " ".join(f"{v:.15g}" for v in row) + ")" for row in values)
-    path.write_text("FoamFile { version 2.0; format ascii; class volTensorField; object F; }\n"
-                    "dimensions [0 0 0 0 0 0 0];\n"
-                    f"internalField nonuniform List<tensor> {len(values)}\n(\n{body}\n)\n;\n"
-                    'boundaryField { ".*" { type zeroGradient; } front { type wedge; } back { type wedge; } }\n')
