@@ -141,6 +141,8 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
     started = time.perf_counter()
     case = Path(case)
     now = case / time_name
+    if not (now / "U").is_file() or not (now / "p").is_file():
+        raise FoamrbcError(f"cannot remesh {case} at t = {time_name}: no written fields U and p in {now}")
     old = read_polymesh(case / "constant" / "polyMesh")
     moved = now / "polyMesh" / "points"
     points = read_points(moved) if moved.is_file() else old.points
@@ -176,6 +178,7 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
     old_centres, new_centres = _cell_centres(old, points), _cell_centres(new, new.points)
     nearest = cKDTree(old_centres).query(new_centres)[1]
     f_old = read_internal_field(now / "F") if (now / "F").is_file() else None
+    fields = {name: read_internal_field(now / name, n_cells=len(old_centres)) for name in ("U", "p")}
     f_new = np.tile(np.eye(3).ravel(), (len(new_centres), 1))
     reference_old = read_points(case / "constant" / "pointReference")
     reference_new = new.points.copy()
@@ -207,7 +210,6 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
     write_vector_list(case / "constant" / "pointReference", "pointReference", reference_new)
     write_templates(scene, case, "0")  # 0/U, 0/p: boundary conditions on the new mesh's patches
 
-    fields = {name: read_internal_field(now / name, n_cells=len(old_centres)) for name in ("U", "p")}
     for entry in list(now.iterdir()):
         if entry.name != "uniform":
             shutil.rmtree(entry) if entry.is_dir() else entry.unlink()

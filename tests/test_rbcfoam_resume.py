@@ -42,6 +42,10 @@ def test_killed_run_resumes_to_the_same_series(tmp_path):
     build(progress=lambda *_: None)
     whole = _smoke_case(tmp_path / "whole")
     assert main(["run", str(whole)]) == 0
+    # the final state is written even where the end time is not a whole number of write
+    # intervals in floating point (6e-4 / 1e-4 = 5.999...)
+    written = [float(p.name) for p in whole.iterdir() if p.is_dir() and p.name[0].isdigit()]
+    assert max(written) == pytest.approx(STEPS * 1e-4)
 
     cut = _smoke_case(tmp_path / "cut")
     proc = subprocess.Popen([sys.executable, "-m", "foamrbc.cli", "run", str(cut)], start_new_session=True,

@@ -100,6 +100,7 @@ def test_seed_cell_in_a_straight_capillary_forms_a_parachute(tmp_path):
     rows = _steps(case)
     last = rows[-1]
     assert float(last["time_s"]) == pytest.approx(0.06)
+    assert (case / "0.06" / "U").is_file()  # the final state is kept (0.06 / 0.02 is not 3.0)
     # remeshed at least once, each remesh logged, the old meshes kept
     remeshes = remesh_count(case)
     assert remeshes >= 1 and len(list((case / "history").glob("remesh-*"))) == remeshes

@@ -307,6 +307,13 @@ int main(int argc, char *argv[])
         }
     }
 
+    // The end time is a write time only if it is a whole number of write
+    // intervals in floating point (0.06/0.02 is not): write the final state
+    // regardless, so a finished run keeps its last fields
+    if (runTime.timeIndex() > runTime.startTimeIndex() && !runTime.writeTime())
+    {
+        runTime.writeNow();
+    }
     writeStatus(runTime, "finished", "end time reached");
     Info<< "End\n" << endl;
     return 0;
