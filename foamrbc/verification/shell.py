@@ -3,7 +3,7 @@
 The verification case of rbcFoam's elastic stress under large strain: a spherical shell
 A < ρ < B (zone ``membrane_0``) around a fluid cavity (zone ``cytosol_0``) in a fluid
 (zone ``plasma``), on a structured polar mesh of the meridian plane written as a wedge.
-The cavity is fed through a small source sphere ρ = ε (patch ``inlet``, p = P) and the
+The cavity is fed through a source sphere ρ = ε (patch ``inlet``, p = P) and the
 outer fluid ends on a far sphere (patch ``outlet``, p = 0); both spheres are pinned
 (``meshMotion { fixedPatches (inlet outlet); }``). At rest, the pressure is P in the cavity
 and 0 outside, and the shell carries the jump.
@@ -35,7 +35,7 @@ from foamrbc.mesh.meridian import MeridianMesh
 UM = 1e-6
 
 # Geometry of the suggested set-up [m]: source sphere, shell, far sphere.
-SOURCE_RADIUS = 0.2 * UM
+SOURCE_RADIUS = 0.6 * UM
 INNER_RADIUS = 1.0 * UM
 OUTER_RADIUS = 1.5 * UM
 FAR_RADIUS = 6.0 * UM
@@ -190,6 +190,7 @@ class ShellCase:
     inner_radius_m: float = INNER_RADIUS
     outer_radius_m: float = OUTER_RADIUS
     viscosity_Pa_s: float = 0.0
+    source_radius_m: float = SOURCE_RADIUS
     info: dict = field(default_factory=dict)
 
 
@@ -213,18 +214,42 @@ def _sub(path: Path, pattern: str, replacement: str, count: int = 1, flags=re.S)
     path.write_text(text)
 
 
+def _set_entry(path: Path, key: str, value) -> None:
+    """Set ``key value;`` where the key starts a line (not where a comment mentions it)."""
+    _sub(path, rf"^([ \t]*){key}[ \t]+[^;\n]*;", rf"\g<1>{key:<19} {value};", flags=re.M)
+
+
 def make_shell_case(case, *, stretch: float | None = None, pressure: float | None = None, layers: int = 4,
                     angular_cells: int | None = None, shear_modulus: float = 56.5, yeoh_c: float = 56.5 / 30,
-                    viscosity: float = 1e-3, end_s: float = 0.02, dt_s: float = 1e-5, max_dt_s: float = 2e-3,
-                    outer_tolerance: float = 1e-6, velocity_scale: float | None = None,
+                    viscosity: float | dict = 1e-3, end_s: float = 0.01, dt_s: float = 1e-5,
+                    max_dt_s: float = 2e-4, tolerance: float = 1e-3, velocity_scale: float | None = None,
                     source_radius: float = SOURCE_RADIUS, far_radius: float = FAR_RADIUS) -> ShellCase:
     """Write the shell-inflation case into ``case`` (which must not exist or be empty).
 
     The load is ``pressure`` [Pa], or the exact pressure for an outer-radius ``stretch`` b/B.
-    ``viscosity`` [Pa s] is given to all three zones (the quasi-static answer does not depend on it;
-    the approach to it takes a few μ/G0). ``velocity_scale`` [m/s], the floor of the outer
-    iterations' relative velocity change, defaults to G0 (B − A)/μ/100, about the initial
-    inflation speed over 100.
+    ``viscosity`` [Pa s], one value for the three zones (or a dict by zone), sets only how fast the
+    quasi-static state is approached, not the state: with 1e-3 Pa s the relaxation time is about
+    1.5 ms (85 μ/G0), set mostly by the inflow through the source sphere (see below).
+    ``tolerance`` is rbcFoam's outerTolerance and residualTolerance. ``velocity_scale`` [m/s], the
+    floor of the outer iterations' relative velocity change, defaults to G0 (B − A)/μ/100.
+
+    Choices, measured on this case (10 % stretch, 4 layers, 32 angles; see the report in
+    benchmarks/rbcfoam_shell_inflation.py):
+
+    - one viscosity everywhere: a 10× or 100× lower cytosol viscosity makes the approach faster
+      but the velocity gradients next to the viscosity jump (the normal viscous stress jumps there
+      in radial flow) corrupt the integrated F: det F drifted to 0.96..1.11 and the shell's volume
+      by +2 % (uniform viscosity: 0.97..1.01, −0.6 %);
+    - p = P at the source sphere with pressureInletVelocity (u from the face flux): the face flux
+      there apparently follows the first cell's velocity (Rhie–Chow with the cell's H), so the inflow
+      u ~ 1/ρ² costs a pressure drop of about 12 μ u/ε at the source — a resistance that sets the
+      relaxation time, so ε is large (0.6 µm; 0.2 µm was about 6× slower). zeroGradient does the
+      same, slightly worse;
+    - tolerance 1e-3 instead of 1e-6: same state (b within 3e-5 of a 1e-4 run at 10 %), 2-3×
+      fewer outer iterations; nOuterCorrectors 40, so that a step that will not converge is
+      retried soon;
+    - every step written, the last two kept (purgeWrite): with adjustableRunTime a step retried
+      at the write time could step over it and leave the final state unwritten.
     """
     from foamrbc.case import make_case
     from foamrbc.mesh.polymesh import write_wedge_polymesh
@@ -236,15 +261,15 @@ def make_shell_case(case, *, stretch: float | None = None, pressure: float | Non
     if pressure is None:
         pressure = inflation_pressure(stretch * OUTER_RADIUS, **kw)
     exact = outer_radius(pressure, **kw)
+    mu = viscosity if isinstance(viscosity, dict) else dict.fromkeys(("plasma", "cytosol", "membrane"), viscosity)
     if velocity_scale is None:
-        mu_max = max(viscosity.values()) if isinstance(viscosity, dict) else viscosity
-        velocity_scale = shear_modulus * (OUTER_RADIUS - INNER_RADIUS) / mu_max / 100
+        velocity_scale = shear_modulus * (OUTER_RADIUS - INNER_RADIUS) / max(mu.values()) / 100
 
     scene = _template_scene(shear_modulus, yeoh_c, end_s, dt_s, max_dt_s)
+    if case.exists() and any(case.iterdir()):
+        raise FileExistsError(f"{case} exists and is not empty")
     with tempfile.TemporaryDirectory(prefix="shell-template-") as tmp:
         make_case(scene, Path(tmp) / "case", progress=lambda *_: None)
-        if case.exists() and any(case.iterdir()):
-            raise FileExistsError(f"{case} exists and is not empty")
         case.mkdir(parents=True, exist_ok=True)
         for item in ("0", "constant", "system", "scene.yaml"):
             src = Path(tmp) / "case" / item
@@ -253,34 +278,36 @@ def make_shell_case(case, *, stretch: float | None = None, pressure: float | Non
     shutil.rmtree(case / "constant" / "polyMesh")
     summary = write_wedge_polymesh(mesh, case / "constant" / "polyMesh")
 
-    # loads: p = P on the source sphere, 0 on the far sphere; the velocity is free on both
+    # loads: p = P on the source sphere, 0 on the far sphere; u from the face flux on both
     p_file, u_file = case / "0" / "p", case / "0" / "U"
+    _sub(p_file, r"//[^\n]*\n", "// pressure [Pa]: the load P on the source sphere (inlet), 0 on the far sphere\n",
+         flags=0)
     _sub(p_file, r"inlet\s*\{[^}]*\}", f"inlet   {{ type fixedValue; value uniform {pressure!r}; }}")
     _sub(p_file, r"outlet\s*\{[^}]*\}", "outlet  { type fixedValue; value uniform 0; }")
-    _sub(u_file, r"outlet\s*\{[^}]*\}", "outlet  { type zeroGradient; }")
     _sub(u_file, r"[ \t]*//[^\n]*\n[ \t]*//[^\n]*\n", "", flags=0)  # the outlet's Poiseuille comment
+    for patch in ("inlet", "outlet"):
+        _sub(u_file, rf"{patch}\s*\{{[^}}]*\}}",
+             f"{patch:<7} {{ type pressureInletVelocity; value uniform (0 0 0); }}")
     with open(case / "constant" / "membraneProperties", "a") as f:
         f.write("\n// inflation test: the source and far spheres stay where they are\n"
                 "meshMotion { fixedPatches (inlet outlet); }\n")
-    mu = viscosity if isinstance(viscosity, dict) else dict.fromkeys(("plasma", "cytosol", "membrane"), viscosity)
     for zone in ("plasma", "cytosol", "membrane"):
         _sub(case / "constant" / "transportProperties", rf"{zone}(\s*)\{{\s*mu [^;]+;",
              rf"{zone}\1{{ mu {float(mu[zone])!r};")
-    # every converged step is written and the last two kept: the final state is on disk whatever
-    # step the run ends with (an adjustable write time can be stepped over by a retried step)
     control = case / "system" / "controlDict"
-    _sub(control, r"writeControl\s+[^;]+;", "writeControl    timeStep;")
-    _sub(control, r"writeInterval\s+[^;]+;", "writeInterval   1;")
-    _sub(control, r"purgeWrite\s+[^;]+;", "purgeWrite      2;")
+    for key, value in (("writeControl", "timeStep"), ("writeInterval", 1), ("purgeWrite", 2),
+                       ("growBelowIterations", 30)):
+        _set_entry(control, key, value)
     fv = case / "system" / "fvSolution"
     _sub(fv, r"(\nRBC\s*\{)", r"\1\n    conserveVolume      no;   // the shell's enclosed volume must change")
-    _sub(fv, r"outerTolerance\s+[^;]+;", f"outerTolerance      {outer_tolerance!r};")
-    _sub(fv, r"velocityScale\s+[^;]+;", f"velocityScale       {velocity_scale:.6g};")
+    for key, value in (("nOuterCorrectors", 40), ("outerTolerance", repr(tolerance)),
+                       ("residualTolerance", repr(tolerance)), ("velocityScale", f"{velocity_scale:.6g}")):
+        _set_entry(fv, key, value)
 
     return ShellCase(case=case, pressure_Pa=float(pressure), exact_outer_radius_m=exact, layers=layers,
                      angular_cells=mesh.info["structured"][1], n_cells=summary["n_cells"],
-                     shear_modulus_Pa=shear_modulus, yeoh_C_Pa=yeoh_c, viscosity_Pa_s=viscosity,
-                     info={"mesh": summary})
+                     shear_modulus_Pa=shear_modulus, yeoh_C_Pa=yeoh_c, viscosity_Pa_s=max(mu.values()),
+                     source_radius_m=source_radius, info={"mesh": summary})
 
 
 # -- measuring ----------------------------------------------------------------------
@@ -357,22 +384,52 @@ def read_steps(case) -> list[dict]:
 
 
 def run_shell_case(shell: ShellCase, env=None) -> dict:
-    """Run rbcFoam on a made shell case; return the measured state against the exact one."""
+    """Run rbcFoam on a made shell case; return the measured state against the exact one.
+
+    Keys: ``state`` (rbcFoam's end state: finished, remesh, diverged), ``time_s`` (the last
+    written time), ``shape`` (:class:`ShellShape`), ``relative_error`` (b − b_exact)/b_exact,
+    ``displacement_error`` (b − b_exact)/(b_exact − B), ``drift`` (relative change of the
+    equatorial radius over the last fifth of the run: how far from steady it still is),
+    ``membrane_volume_change`` (relative, from the mesh), ``retries`` (steps retried with half
+    the step), ``steps``, ``wall_s``.
+    """
+    import time
+
     from foamrbc.foam import run_program
     from foamrbc.foam.build import built_env
+    from foamrbc.mesh.measure import read_points, read_polymesh, zone_volumes
 
-    run = run_program("rbcFoam", shell.case, env=env or built_env(), check=False)
+    started = time.perf_counter()
+    run_program("rbcFoam", shell.case, env=env or built_env(), check=False)
+    wall = time.perf_counter() - started
     status = (shell.case / "postProcessing" / "rbcFoam" / "status").read_text()
     state = re.search(r"state\s+(\w+);", status).group(1)
     shape = measure_shell(shell.case)
     steps = read_steps(shell.case)
     exact = shell.exact_outer_radius_m
+
+    # equatorial radius (D/2 of the per-step record) a fifth of the run before the end
+    t_end = steps[-1]["time_s"] if steps else 0.0
+    radius = [(s["time_s"], 0.5 * s["diameter_m_0"]) for s in steps]
+    earlier = [r for t, r in radius if t <= 0.8 * t_end]
+    drift = (radius[-1][1] - earlier[-1]) / radius[-1][1] if earlier else float("nan")
+
+    mesh = read_polymesh(shell.case / "constant" / "polyMesh")
+    v0 = zone_volumes(mesh)["membrane_0"]
+    mesh.points = read_points(shell.case / shape.time / "polyMesh" / "points")
+    volume_change = zone_volumes(mesh)["membrane_0"] / v0 - 1
+
+    log = (shell.case / "log.rbcFoam").read_text(errors="replace")
     return {
-        "returncode": run.returncode,
         "state": state,
+        "reason": re.search(r'reason\s+"([^"]*)"', status).group(1),
+        "time_s": float(shape.time),
         "shape": shape,
         "steps": steps,
         "relative_error": (shape.outer_mean_m - exact) / exact,
-        # error relative to the exact displacement b − B, a stricter measure at small stretch
         "displacement_error": (shape.outer_mean_m - exact) / (exact - shell.outer_radius_m),
+        "drift": drift,
+        "membrane_volume_change": volume_change,
+        "retries": log.count("retrying with deltaT"),
+        "wall_s": wall,
     }

@@ -22,8 +22,9 @@ Description
     pins the points of the named patches at their initial positions (the
     smoothing sees a zero displacement there) instead of letting them slide:
     for cases whose boundaries are not a capillary's, e.g. the spherical
-    shell of the inflation test. Without the entry nothing is pinned. A mesh
-    without wall faces is fine (there is no wall to slide along).
+    shell of the inflation test. Membrane points on such a patch still follow
+    the material. Without the entry nothing is pinned. A mesh without wall
+    faces is fine (there is no wall to slide along).
 \*---------------------------------------------------------------------------*/
 
 #ifndef foamrbc_membraneMeshMotion_H
