@@ -37,21 +37,12 @@ from . import layout
 from .case import write_templates
 from .errors import FoamrbcError
 from .foam.fields import read_internal_field, write_tensor_field, write_vector_list
-from .mesh.measure import PolyMesh, read_points, read_polymesh
+from .mesh.measure import PolyMesh, faces_between, read_points, read_polymesh, zone_points
 from .mesh.meridian import MembraneContours, mesh_meridian
 from .mesh.polymesh import write_wedge_polymesh
 
 REMESH_LOG = Path("postProcessing") / "rbcFoam" / "remeshes.csv"
 _TIME = re.compile(r"^[0-9.eE+-]+$")
-
-
-def _faces_between(mesh: PolyMesh, zone_a: str, zone_b: str) -> np.ndarray:
-    n_cells = int(mesh.owner.max()) + 1
-    a, b = np.zeros(n_cells, bool), np.zeros(n_cells, bool)
-    a[mesh.cell_zones[zone_a]] = True
-    b[mesh.cell_zones[zone_b]] = True
-    own, nei = mesh.owner[: len(mesh.neighbour)], mesh.neighbour
-    return np.flatnonzero((a[own] & b[nei]) | (b[own] & a[nei]))
 
 
 def _meridian_chain(mesh: PolyMesh, points: np.ndarray, faces: np.ndarray) -> np.ndarray:
@@ -86,8 +77,8 @@ def _meridian_chain(mesh: PolyMesh, points: np.ndarray, faces: np.ndarray) -> np
 
 def membrane_surfaces(mesh: PolyMesh, points: np.ndarray, k: int) -> MembraneContours:
     """Red cell k's current membrane as paired outer/inner polylines."""
-    outer = _meridian_chain(mesh, points, _faces_between(mesh, f"membrane_{k}", "plasma"))
-    inner = _meridian_chain(mesh, points, _faces_between(mesh, f"membrane_{k}", f"cytosol_{k}"))
+    outer = _meridian_chain(mesh, points, faces_between(mesh, f"membrane_{k}", "plasma"))
+    inner = _meridian_chain(mesh, points, faces_between(mesh, f"membrane_{k}", f"cytosol_{k}"))
     if len(outer) != len(inner):
         raise FoamrbcError(f"membrane_{k}: outer and inner surfaces have {len(outer)} and {len(inner)} "
                            "nodes; the membrane band is not structured")
@@ -117,15 +108,6 @@ def _cell_centres(mesh: PolyMesh, points: np.ndarray) -> np.ndarray:
             total[cell] += points[pts].sum(0)
             count[cell] += len(pts)
     return total / count[:, None]
-
-
-def _zone_points(mesh: PolyMesh, zone: str) -> np.ndarray:
-    offsets = np.concatenate([[0], np.cumsum(mesh.face_sizes)])
-    cells = np.zeros(int(mesh.owner.max()) + 1, bool)
-    cells[mesh.cell_zones[zone]] = True
-    faces = np.flatnonzero(cells[mesh.owner] | np.concatenate(
-        [cells[mesh.neighbour], np.zeros(len(mesh.owner) - len(mesh.neighbour), bool)]))
-    return np.unique(np.concatenate([mesh.face_points[offsets[f]:offsets[f + 1]] for f in faces]))
 
 
 def _replace_internal_field(text: str, kind: str, values: np.ndarray) -> str:
@@ -188,7 +170,7 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
         if f_old is not None:
             pick = cKDTree(old_centres[old_cells]).query(new_centres[new_cells])[1]
             f_new[new_cells] = f_old[old_cells[pick]]
-        old_pts, new_pts = _zone_points(old, zone), _zone_points(new, zone)
+        old_pts, new_pts = zone_points(old, zone), zone_points(new, zone)
         pick = old_pts[cKDTree(points[old_pts]).query(new.points[new_pts])[1]]
         reference_new[new_pts] = reference_old[pick] + (new.points[new_pts] - points[pick])
 

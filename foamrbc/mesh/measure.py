@@ -225,18 +225,35 @@ def cell_volume(polymesh_dir, k: int) -> float:
         raise ValueError(f"no zones membrane_{k}/cytosol_{k} in {polymesh_dir}") from None
 
 
-def outer_membrane_faces(mesh: PolyMesh, k: int) -> np.ndarray:
-    """Internal faces between membrane_k and plasma: the outer surface of cell k."""
+def faces_between(mesh: PolyMesh, zone_a: str, zone_b: str) -> np.ndarray:
+    """Internal faces with a cell of ``zone_a`` on one side and one of ``zone_b`` on the other."""
     try:
-        membrane, plasma = mesh.cell_zones[f"membrane_{k}"], mesh.cell_zones["plasma"]
+        cells_a, cells_b = mesh.cell_zones[zone_a], mesh.cell_zones[zone_b]
     except KeyError as missing:
         raise ValueError(f"no cellZone {missing} in the mesh") from None
     zone_of = np.full(mesh.n_cells, -1)
-    zone_of[plasma] = 0
-    zone_of[membrane] = 1
+    zone_of[cells_a] = 0
+    zone_of[cells_b] = 1
     n_internal = len(mesh.neighbour)
     a, b = zone_of[mesh.owner[:n_internal]], zone_of[mesh.neighbour]
     return np.flatnonzero(((a == 0) & (b == 1)) | ((a == 1) & (b == 0)))
+
+
+def outer_membrane_faces(mesh: PolyMesh, k: int) -> np.ndarray:
+    """Internal faces between membrane_k and plasma: the outer surface of cell k."""
+    return faces_between(mesh, "plasma", f"membrane_{k}")
+
+
+def zone_points(mesh: PolyMesh, zone: str) -> np.ndarray:
+    """Sorted labels of the points of a cellZone's cells."""
+    in_zone = np.zeros(mesh.n_cells, bool)
+    in_zone[mesh.cell_zones[zone]] = True
+    n_internal = len(mesh.neighbour)
+    touches = in_zone[mesh.owner].copy()
+    touches[:n_internal] |= in_zone[mesh.neighbour]
+    offsets = np.concatenate([[0], np.cumsum(mesh.face_sizes)])
+    faces = np.flatnonzero(touches)
+    return np.unique(np.concatenate([mesh.face_points[offsets[f]:offsets[f + 1]] for f in faces]))
 
 
 def membrane_area(polymesh_dir, k: int) -> float:

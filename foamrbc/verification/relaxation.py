@@ -18,13 +18,12 @@ import numpy as np
 from foamrbc.case import make_case
 from foamrbc.geometry import ConstantProfile
 from foamrbc.geometry.cells import rbc_shape
-from foamrbc.mesh.measure import read_polymesh
+from foamrbc.mesh.measure import read_polymesh, zone_points
 from foamrbc.mesh.meridian import MembraneContours, membrane_contours, mesh_meridian
 from foamrbc.mesh.polymesh import write_wedge_polymesh
 from foamrbc.scene import resolve
 from foamrbc.verification.controls import set_rbc_controls
 from foamrbc.foam.fields import write_vector_list
-from foamrbc.verification.sphere import _membrane_points
 
 UM = 1e-6
 
@@ -67,7 +66,7 @@ def write_stretched_cell(case: Path, *, stretch: float = 1.2, tube_radius: float
     u_file.write_text(re.sub(r"outlet\s*\{[^}]*\}", "outlet { type noSlip; }", u_file.read_text(), flags=re.S))
 
     poly = read_polymesh(case / "constant" / "polyMesh")
-    points = _membrane_points(poly, poly.cell_zones["membrane_0"])
+    points = zone_points(poly, "membrane_0")
     reference = poly.points.copy()
     # the inverse map: x / s axially, r sqrt(s) radially (y and z scale together on the wedge)
     reference[points] *= np.array([1 / stretch, np.sqrt(stretch), np.sqrt(stretch)])

@@ -26,7 +26,7 @@ from foamrbc.foam.build import built_env
 from foamrbc.foam.fields import read_internal_field, write_tensor_field, write_vector_list
 from foamrbc.geometry import ConstantProfile
 from foamrbc.geometry.cells import RBCShape
-from foamrbc.mesh.measure import read_polymesh
+from foamrbc.mesh.measure import read_polymesh, zone_points
 from foamrbc.mesh.meridian import mesh_meridian
 from foamrbc.mesh.polymesh import write_wedge_polymesh
 from foamrbc.scene import resolve
@@ -101,7 +101,7 @@ def write_prestressed_sphere(case: Path, *, radius: float = 2 * UM, stretch: flo
 
     poly = read_polymesh(case / "constant" / "polyMesh")
     membrane_cells = poly.cell_zones["membrane_0"]
-    points = _membrane_points(poly, membrane_cells)
+    points = zone_points(poly, "membrane_0")
     rho = np.linalg.norm(poly.points[points], axis=1)
     reference = poly.points.copy()
     reference[points] *= (_reference_radius(rho, radius, stretch) / rho)[:, None]
@@ -154,14 +154,3 @@ def measure_at_rest(sphere: PrestressedSphere) -> AtRest:
 
 def _reference_radius(rho, radius, stretch):
     return np.cbrt(rho**3 - radius**3 + (radius / stretch) ** 3)
-
-
-def _membrane_points(poly, membrane_cells) -> np.ndarray:
-    cells = set(np.asarray(membrane_cells).tolist())
-    offsets = np.concatenate([[0], np.cumsum(poly.face_sizes)])
-    found = set()
-    for face in range(len(poly.face_sizes)):
-        sides = [poly.owner[face]] + ([poly.neighbour[face]] if face < len(poly.neighbour) else [])
-        if any(c in cells for c in sides):
-            found.update(poly.face_points[offsets[face]:offsets[face + 1]].tolist())
-    return np.array(sorted(found))
