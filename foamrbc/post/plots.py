@@ -179,9 +179,15 @@ def figure_resistance_vs_position(cases: list[CaseSeries]) -> Figure:
     _readable_span(ax)
     excess.axhline(0, color="k", lw=0.6)
     excess.set_ylabel("excess over Poiseuille [%]")
-    excess.set_xlabel("mean cell position x [µm]" if not any(c.derived.camera_position_m is not None for c in cases)
-                      else "camera position m_c [µm]")
+    excess.set_xlabel(_position_label(cases))
     return _finish(fig, [ax, excess], "Apparent resistance of the window")
+
+
+def _position_label(cases: list[CaseSeries]) -> str:
+    """The x axis of the against-position figures: the camera position once a case has one."""
+    if any(c.derived.camera_position_m is not None for c in cases):
+        return "camera position m_c [µm]"
+    return "mean cell position x [µm]"
 
 
 def figure_mesh_quality_vs_position(cases: list[CaseSeries]) -> Figure:
@@ -204,8 +210,7 @@ def figure_mesh_quality_vs_position(cases: list[CaseSeries]) -> Figure:
         skew.axhline(limits["skew"], color="k", ls=":", lw=0.8)
     ortho.set_ylabel("max non-orthogonality [°]")
     skew.set_ylabel("max skewness [-]")
-    skew.set_xlabel("mean cell position x [µm]" if not any(c.derived.camera_position_m is not None for c in cases)
-                    else "camera position m_c [µm]")
+    skew.set_xlabel(_position_label(cases))
     return _finish(fig, [ortho, skew], "Mesh quality against position")
 
 

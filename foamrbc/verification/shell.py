@@ -331,13 +331,10 @@ class ShellShape:
 
 
 def _interface_points(mesh, zone_a: str, zone_b: str) -> np.ndarray:
-    zone_of = np.full(mesh.n_cells, -1)
-    zone_of[mesh.cell_zones[zone_a]] = 0
-    zone_of[mesh.cell_zones[zone_b]] = 1
-    n = len(mesh.neighbour)
-    a, b = zone_of[mesh.owner[:n]], zone_of[mesh.neighbour]
-    faces = np.flatnonzero(((a == 0) & (b == 1)) | ((a == 1) & (b == 0)))
+    from foamrbc.mesh.measure import faces_between
+
     offsets = np.concatenate([[0], np.cumsum(mesh.face_sizes)])
+    faces = faces_between(mesh, zone_a, zone_b)
     return np.unique(np.concatenate([mesh.face_points[offsets[f]:offsets[f + 1]] for f in faces]))
 
 
