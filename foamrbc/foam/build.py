@@ -100,6 +100,28 @@ def _sync_sources(source: Path, target: Path) -> None:
             path.unlink()
 
 
+def _wmake_all(inst: OpenFOAMInstallation, bd: BuildDir, progress, seeded: bool) -> None:
+    shutil.rmtree(bd.root, ignore_errors=True)
+    src_copy = bd.root / "src"
+    if seeded:
+        _seed_from_previous_build(src_copy)
+    _sync_sources(CXX_SOURCE_DIR, src_copy)
+    bd.bin.mkdir(parents=True)
+    bd.lib.mkdir(parents=True)
+    env = inst.build_env(bd.bin, bd.lib)
+    env.setdefault("WM_NCOMPPROCS", str(os.cpu_count() or 1))
+    log_path = bd.root / "build.log"
+    with open(log_path, "w") as log:
+        for target in _targets(src_copy):
+            name = target.relative_to(src_copy)
+            progress(f"wmake {name}")
+            proc = subprocess.run(["wmake"], cwd=target, env=env,
+                                  stdout=log, stderr=subprocess.STDOUT)
+            if proc.returncode != 0:
+                tail = log_path.read_text()[-3000:]
+                raise BuildError(f"wmake failed in {name} (full log: {log_path}):\n{tail}")
+
+
 def build_status(installation: OpenFOAMInstallation | None = None) -> dict:
     """What `foamrbc doctor` reports: hash, whether it is built, where, and which programs."""
     inst = installation or find_installation()
@@ -136,25 +158,14 @@ def _build_locked(force: bool, progress, installation: OpenFOAMInstallation | No
     if bd.record.is_file() and not force:
         return bd
 
-    shutil.rmtree(bd.root, ignore_errors=True)
-    src_copy = bd.root / "src"
-    _seed_from_previous_build(src_copy)
-    _sync_sources(CXX_SOURCE_DIR, src_copy)
-    bd.bin.mkdir(parents=True)
-    bd.lib.mkdir(parents=True)
-    env = inst.build_env(bd.bin, bd.lib)
-    env.setdefault("WM_NCOMPPROCS", str(os.cpu_count() or 1))
-    log_path = bd.root / "build.log"
     started = time.time()
-    with open(log_path, "w") as log:
-        for target in _targets(src_copy):
-            name = target.relative_to(src_copy)
-            progress(f"wmake {name}")
-            proc = subprocess.run(["wmake"], cwd=target, env=env,
-                                  stdout=log, stderr=subprocess.STDOUT)
-            if proc.returncode != 0:
-                tail = log_path.read_text()[-3000:]
-                raise BuildError(f"wmake failed in {name} (full log: {log_path}):\n{tail}")
+    try:
+        _wmake_all(inst, bd, progress, seeded=True)
+    except BuildError:
+        # the previous build's dependency files can name headers these sources no longer have
+        # (another branch's, a deleted one): make then stops before compiling anything
+        progress("incremental build failed; building from scratch")
+        _wmake_all(inst, bd, progress, seeded=False)
     record = {
         "hash": h,
         "openfoam": f"{inst.kind} {inst.version} {inst.package_version or ''}".strip(),
