@@ -2,17 +2,17 @@
 
 When the moving mesh's quality crosses the scene's limits, rbcFoam writes the time and stops with
 status ``remesh``. The flow is quasi-steady Stokes, so the only state of the run is in the membranes:
-their positions, the deformation gradient F of each membrane cell and the reference positions of
-the membrane points (plus each cell's target volume, ``constant/redCellVolumes0``, which does not
-change). So a remesh:
+their points' positions and reference positions (rbcFoam computes the deformation gradient from
+the two), plus each cell's target volume, ``constant/redCellVolumes0``, which does not change. So a
+remesh:
 
 1. reads each membrane's current outer and inner surface (ordered meridian polylines, axis to axis)
-   and meshes the capillary afresh around them with the same band of ``membrane_layers`` quads: the
-   membrane's surface points are kept exactly, its interior layer points are re-interpolated
-   straight across (they were, to round-off, before);
-2. maps F (new membrane cell <- nearest old membrane cell of the same red cell), the reference
-   positions of membrane points (nearest old point, shifted by the same displacement), and U, p as
-   the initial guess of the next step (nearest old cell);
+   and meshes the capillary afresh around them with the same band of ``membrane_layers`` quads:
+   every point of the membrane band, surfaces and interior layers, is kept exactly (unless the
+   mesher needs the evenly resampled fallback below), so the membrane cells are unchanged;
+2. maps the reference positions of membrane points (the same point; after resampling the nearest
+   old point, shifted by the same displacement), and U, p as the initial guess of the next step
+   (nearest old cell);
 3. copies the old constant/, system/, 0/ and the current time, and moves every earlier time
    directory, into ``history/remesh-N/`` (a case of its own: nothing computed is lost), makes the
    new mesh the case's ``constant/polyMesh`` and writes the current time's fields on it.
@@ -36,7 +36,7 @@ from scipy.spatial import cKDTree
 from . import layout
 from .case import write_templates
 from .errors import FoamrbcError
-from .foam.fields import read_internal_field, write_tensor_field, write_vector_list
+from .foam.fields import read_internal_field, write_vector_list
 from .mesh.measure import PolyMesh, faces_between, read_points, read_polymesh, zone_points
 from .mesh.meridian import MembraneContours, mesh_meridian
 from .mesh.polymesh import write_wedge_polymesh
@@ -45,9 +45,10 @@ REMESH_LOG = Path("postProcessing") / "rbcFoam" / "remeshes.csv"
 _TIME = re.compile(r"^[0-9.eE+-]+$")
 
 
-def _meridian_chain(mesh: PolyMesh, points: np.ndarray, faces: np.ndarray) -> np.ndarray:
-    """The (x, r) polyline of a surface of side faces, ordered from its front (high-x) axis end,
-    the orientation of ``membrane_contours``."""
+def _meridian_chain(mesh: PolyMesh, points: np.ndarray, faces: np.ndarray) -> list[int]:
+    """The nodes of a surface of side faces (one per meridian position: the +z copy of a wedge
+    pair, or the axis point), ordered from its front (high-x) axis end, the orientation of
+    ``membrane_contours``."""
     offsets = np.concatenate([[0], np.cumsum(mesh.face_sizes)])
     r = np.hypot(points[:, 1], points[:, 2])
     on_axis = r < 1e-9 * np.ptp(points[:, 0])
@@ -70,19 +71,68 @@ def _meridian_chain(mesh: PolyMesh, points: np.ndarray, faces: np.ndarray) -> np
         step = [n for n in neighbours[chain[-1]] if n != previous]
         previous = chain[-1]
         chain.append(step[0])
-    xr = np.column_stack([points[chain, 0], r[chain]])
-    xr[[0, -1], 1] = 0.0
-    return xr
+    return chain
+
+
+def _meridian(points: np.ndarray, nodes) -> np.ndarray:
+    """(x, r) of nodes; the chain's axis ends exactly on the axis."""
+    nodes = np.asarray(nodes)
+    return np.column_stack([points[nodes, 0], np.hypot(points[nodes, 1], points[nodes, 2])])
+
+
+def _band_neighbours(mesh: PolyMesh, points: np.ndarray, zone: str) -> dict[int, set[int]]:
+    """Edges between the meridian nodes of a zone's cells (their +z wedge faces)."""
+    offsets = np.concatenate([[0], np.cumsum(mesh.face_sizes)])
+    in_zone = np.zeros(mesh.n_cells, bool)
+    in_zone[mesh.cell_zones[zone]] = True
+    neighbours: dict[int, set[int]] = {}
+    for patch in mesh.patches.values():
+        if patch["type"] != "wedge":
+            continue
+        for face in range(patch["startFace"], patch["startFace"] + patch["nFaces"]):
+            pts = mesh.face_points[offsets[face]:offsets[face + 1]]
+            if not in_zone[mesh.owner[face]] or points[pts, 2].max() <= 0:
+                continue
+            for a, b in zip(pts, np.roll(pts, -1)):
+                if a != b:
+                    neighbours.setdefault(int(a), set()).add(int(b))
+                    neighbours.setdefault(int(b), set()).add(int(a))
+    return neighbours
 
 
 def membrane_surfaces(mesh: PolyMesh, points: np.ndarray, k: int) -> MembraneContours:
-    """Red cell k's current membrane as paired outer/inner polylines."""
-    outer = _meridian_chain(mesh, points, faces_between(mesh, f"membrane_{k}", "plasma"))
-    inner = _meridian_chain(mesh, points, faces_between(mesh, f"membrane_{k}", f"cytosol_{k}"))
+    """Red cell k's current membrane band: paired outer/inner polylines and the interior layers
+    between them, node for node."""
+    zone = f"membrane_{k}"
+    outer = _meridian_chain(mesh, points, faces_between(mesh, zone, "plasma"))
+    inner = _meridian_chain(mesh, points, faces_between(mesh, zone, f"cytosol_{k}"))
     if len(outer) != len(inner):
         raise FoamrbcError(f"membrane_{k}: outer and inner surfaces have {len(outer)} and {len(inner)} "
                            "nodes; the membrane band is not structured")
-    return MembraneContours(outer, inner, f"cell {k}")
+    # walk across the band: layer j + 1's node i is the neighbour of layer j's node i that is
+    # neither along layer j nor back in layer j - 1
+    neighbours = _band_neighbours(mesh, points, zone)
+    layers = [list(outer)]
+    inner_set = set(inner)
+    while not set(layers[-1]) <= inner_set:
+        prev2 = set(layers[-2]) if len(layers) > 1 else set()
+        here = set(layers[-1])
+        nxt = []
+        for node in layers[-1]:
+            step = neighbours[node] - here - prev2
+            if len(step) != 1:
+                raise FoamrbcError(f"membrane_{k}: the membrane band is not structured at node {node}")
+            nxt.append(step.pop())
+        layers.append(nxt)
+        if len(layers) > 64:
+            raise FoamrbcError(f"membrane_{k}: no inner surface found walking across the band")
+    if layers[-1] != list(inner):
+        raise FoamrbcError(f"membrane_{k}: walking across the band did not end node for node on the inner surface")
+    xr = [_meridian(points, layer) for layer in layers]
+    for c in xr:
+        c[[0, -1], 1] = 0.0
+    between = np.stack(xr[1:-1], axis=1) if len(xr) > 2 else None
+    return MembraneContours(xr[0], xr[-1], f"cell {k}", between)
 
 
 def _evenly_resampled(c: MembraneContours) -> MembraneContours:
@@ -90,10 +140,14 @@ def _evenly_resampled(c: MembraneContours) -> MembraneContours:
     seg = np.linalg.norm(np.diff(c.outer, axis=0), axis=1)
     s = np.concatenate([[0], np.cumsum(seg)]) / seg.sum()
     target = np.linspace(0, 1, len(s))
-    outer = np.column_stack([np.interp(target, s, c.outer[:, i]) for i in (0, 1)])
-    inner = np.column_stack([np.interp(target, s, c.inner[:, i]) for i in (0, 1)])
-    outer[[0, -1], 1] = inner[[0, -1], 1] = 0.0
-    return MembraneContours(outer, inner, c.name)
+    def resampled(line):
+        out = np.column_stack([np.interp(target, s, line[:, i]) for i in (0, 1)])
+        out[[0, -1], 1] = 0.0
+        return out
+
+    between = None if c.between is None else np.stack(
+        [resampled(c.between[:, j]) for j in range(c.between.shape[1])], axis=1)
+    return MembraneContours(resampled(c.outer), resampled(c.inner), c.name, between)
 
 
 def _cell_centres(mesh: PolyMesh, points: np.ndarray) -> np.ndarray:
@@ -145,7 +199,7 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
     except (ValueError, RuntimeError) as first:
         # a membrane whose nodes have bunched up (a compressed rim, a stretched rear) can defeat the
         # mesher; the same surfaces resampled evenly along their length usually mesh. The material
-        # state then moves by at most half a node spacing (F and references follow by nearest cell).
+        # state then moves by at most half a node spacing (references follow by nearest point).
         try:
             meridian = mesh_around([_evenly_resampled(c) for c in contours])
             resampled = True
@@ -159,17 +213,11 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
 
     old_centres, new_centres = _cell_centres(old, points), _cell_centres(new, new.points)
     nearest = cKDTree(old_centres).query(new_centres)[1]
-    f_old = read_internal_field(now / "F") if (now / "F").is_file() else None
     fields = {name: read_internal_field(now / name, n_cells=len(old_centres)) for name in ("U", "p")}
-    f_new = np.tile(np.eye(3).ravel(), (len(new_centres), 1))
     reference_old = read_points(case / "constant" / "pointReference")
     reference_new = new.points.copy()
     for k in range(n_red):
         zone = f"membrane_{k}"
-        old_cells, new_cells = old.cell_zones[zone], new.cell_zones[zone]
-        if f_old is not None:
-            pick = cKDTree(old_centres[old_cells]).query(new_centres[new_cells])[1]
-            f_new[new_cells] = f_old[old_cells[pick]]
         old_pts, new_pts = zone_points(old, zone), zone_points(new, zone)
         pick = old_pts[cKDTree(points[old_pts]).query(new.points[new_pts])[1]]
         reference_new[new_pts] = reference_old[pick] + (new.points[new_pts] - points[pick])
@@ -197,7 +245,6 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
             shutil.rmtree(entry) if entry.is_dir() else entry.unlink()
     (now / "U").write_text(_replace_internal_field((case / "0" / "U").read_text(), "vector", fields["U"][nearest]))
     (now / "p").write_text(_replace_internal_field((case / "0" / "p").read_text(), "scalar", fields["p"][nearest]))
-    write_tensor_field(now / "F", f_new)
 
     summary = {"time_s": float(time_name), "cells_before": len(old_centres), "cells_after": len(new_centres),
                "seconds": round(time.perf_counter() - started, 2), "archive": str(archive.relative_to(case)),

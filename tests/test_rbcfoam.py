@@ -36,6 +36,13 @@ def test_smoke_scene_runs_and_writes_its_records(tmp_path, capsys):
         assert int(float(row["outer_iterations"])) >= 2
     # the cell is carried downstream by the flow, faster than nothing and slower than the axis velocity
     assert float(rows[-1]["centroid_x_m_0"]) > float(rows[0]["centroid_x_m_0"]) > 0
+    # the point motion alone changes membrane cell volumes (the column says by how much), but each
+    # step restores every membrane cell's initial volume before the cell-wide dilation: at the end
+    # all ratios equal the last step's dilation s^3
+    assert max(float(r["membrane_cell_volume_error"]) for r in rows) > 1e-6
+    ratios = _membrane_cell_volume_ratios(case, rows[-1]["time_s"])
+    assert ratios.max() - ratios.min() < 1e-8
+    assert ratios.mean() == pytest.approx(1 + float(rows[-1]["volume_correction_0"]), abs=1e-9)
     from foamrbc.post import load
 
     results = load(case)
@@ -43,6 +50,19 @@ def test_smoke_scene_runs_and_writes_its_records(tmp_path, capsys):
     # a finished case is not re-run
     assert main(["run", str(case)]) == 0
     assert "already finished" in capsys.readouterr().out
+
+
+def _membrane_cell_volume_ratios(case, time_s: str):
+    from foamrbc.mesh.measure import cell_volumes, read_points, read_polymesh
+
+    mesh = read_polymesh(case / "constant" / "polyMesh")
+    before = cell_volumes(mesh)
+    time_dir = max((p for p in case.iterdir() if re.fullmatch(r"[0-9.e+-]+", p.name) and p.name != "0"),
+                   key=lambda p: float(p.name))
+    assert float(time_dir.name) == pytest.approx(float(time_s))
+    mesh.points = read_points(time_dir / "polyMesh" / "points")
+    cells = mesh.cell_zones["membrane_0"]
+    return cell_volumes(mesh)[cells] / before[cells]
 
 
 @pytest.fixture(scope="module")

@@ -181,11 +181,13 @@ def test_outer_radius_at_10_percent_stretch(inflated):
     _check_inflated(*inflated(1.1))
 
 
-# Not a test yet: 30 % stretch. On every mesh tried (2-6 layers) the run stops for remeshing at
-# 3-5 ms, b/B short of the exact 1.30 by 3-5 %: F in the pole cells drifts (det F up to 2.7 in an
-# incompressible material) because the membrane normal from the layer-depth gradient is 2.7 deg
-# off radial in the axis cells and a flow at the poles never stops. benchmarks/
-# rbcfoam_shell_inflation.py reproduces it; it is rbcFoam's to fix (see docs/rbcFoam.md).
+# Not a test yet: 30 % stretch. Since rbcFoam takes F from the points and holds every membrane
+# cell's volume (before: F integrated from grad u drifted in the pole cells, det F up to 2.7, and the
+# run stopped for remeshing at 3-5 ms, 3-5 % short), the default case (4 layers) reaches 10 ms with
+# b 0.64 % short of exact and the shell's volume kept to 3e-14 — but still approaching: drift 6e-3
+# over the last fifth, against the 1e-3 asserted above, and ~160 step retries (8.8 min on a loaded
+# machine). A longer run is needed before this is a test; benchmarks/rbcfoam_shell_inflation.py
+# --stretch 1.3 reproduces it.
 
 
 def test_time_directories_skip_post_processing_only_directories(tmp_path):

@@ -88,11 +88,18 @@ class MembraneContours:
     ``outer[i]`` and ``inner[i]`` face each other across the membrane; both
     start and end on the axis.  Built from a resting shape by
     ``membrane_contours``; a deformed cell can be given directly.
+
+    ``between`` (optional, shape (n, layers - 1, 2)) gives the band's interior
+    nodes, layer by layer from the outer side; without it they are the straight
+    interpolation between the paired outer and inner nodes. A remesh passes the
+    deformed band's own interior nodes: re-interpolating them changed membrane
+    cell volumes by up to 3 % per remesh.
     """
 
     outer: np.ndarray
     inner: np.ndarray
     name: str = "cell"
+    between: np.ndarray | None = None
 
     def __post_init__(self):
         outer, inner = np.asarray(self.outer, float), np.asarray(self.inner, float)
@@ -104,6 +111,11 @@ class MembraneContours:
             raise ValueError("membrane contours must stay off the axis between their ends")
         object.__setattr__(self, "outer", outer)
         object.__setattr__(self, "inner", inner)
+        if self.between is not None:
+            between = np.asarray(self.between, float)
+            if between.ndim != 3 or between.shape[0] != len(outer) or between.shape[2] != 2:
+                raise ValueError("membrane interior layers must be an (n, layers - 1, 2) array")
+            object.__setattr__(self, "between", between)
 
     @property
     def x_extent(self) -> tuple[float, float]:
@@ -575,9 +587,15 @@ def _collect(gmsh, g: _Geometry, contours, layers, x_min, x_max) -> MeridianMesh
         # between paired outer (j = 0) and inner (j = layers) points.
         band = np.empty((len(outer), layers + 1), dtype=np.int64)
         band[:, 0], band[:, -1] = outer, inner
-        frac = np.arange(1, layers) / layers
-        new = (points[outer][:, None, :] * (1 - frac)[None, :, None]
-               + points[inner][:, None, :] * frac[None, :, None]).reshape(-1, 2)
+        if c.between is not None:
+            if c.between.shape[1] != layers - 1:
+                raise ValueError(f"cell {k} ({c.name}): {c.between.shape[1] + 1} membrane layers given, "
+                                 f"membrane_layers is {layers}")
+            new = c.between.reshape(-1, 2)
+        else:
+            frac = np.arange(1, layers) / layers
+            new = (points[outer][:, None, :] * (1 - frac)[None, :, None]
+                   + points[inner][:, None, :] * frac[None, :, None]).reshape(-1, 2)
         first = len(points)
         points = np.vstack([points, new])
         band[:, 1:-1] = np.arange(first, first + len(new)).reshape(len(outer), layers - 1)

@@ -52,6 +52,8 @@ DESCRIPTIONS = {
     "pressure_residual": "normalised initial residual of the pressure equation at the start of the last outer iteration",
     "momentum_residual": "normalised initial residual (largest component) of the momentum equation at the start of the last outer iteration",
     "wall_time_s": "wall-clock time since the solver (re)started",
+    "membrane_cell_volume_error": "largest relative volume change of a membrane cell in the step's point motion, "
+                                  "before rbcFoam restored it (incompressible membrane)",
     "camera_position_m": "camera position m_c (lab frame)",
     "camera_velocity_m_s": "camera velocity U_c = dm_c/dt",
     "centroid_x_m": "volume-weighted axial centroid of membrane_k + cytosol_k",

@@ -23,6 +23,7 @@ surfaceScalarField phi
 
 membraneSolid solid(mesh);
 membraneMeshMotion motion(mesh, solid);
+membraneCellVolumes membraneVolumes(mesh, solid, membraneSolid::initialPoints(mesh));
 redCellMeasures measures(mesh, solid);
 
 // Viscosity per zone: plasma, cytosol_k, membrane_k (transportProperties)
@@ -70,10 +71,13 @@ volSymmTensorField tau
     dimensionedSymmTensor("tau", dimPressure, Zero),
     "zeroGradient"
 );
-// Deformation gradient of the membrane cells, a state advanced each step by
-// F <- (I + dt grad(U)^T) F; at the start it comes from the points and their
-// reference positions (constant/pointReference), on a restart from the
-// time directory
+// Deformation gradient of the membrane cells, from their points and the
+// points' reference positions (constant/pointReference), after every step:
+// the stress always reflects the shape the mesh has. (Integrating F from the
+// velocity gradient instead drifted away from the points, unresisted: a 30 %
+// inflated shell stopped with det F = 2.7.) The start time may prescribe F
+// (a verification case's exact initial deformation); a restart reads the F
+// it wrote, which is that time's points' own.
 volTensorField F
 (
     IOobject("F", runTime.timeName(), mesh, IOobject::READ_IF_PRESENT, IOobject::AUTO_WRITE),

@@ -24,6 +24,7 @@ Description
 #include "fvCFD.H"
 #include "membraneSolid.H"
 #include "membraneMeshMotion.H"
+#include "membraneCellVolumes.H"
 #include "redCellMeasures.H"
 #include "reconstructFlux.H"
 #include "elasticForceFlux.H"
@@ -113,8 +114,9 @@ int main(int argc, char *argv[])
         Info<< "Time = " << runTime.timeName() << "  deltaT = "
             << runTime.deltaTValue() << endl;
 
-        // Deformation at the start of the step: the cell state F, advanced
-        // by the same cell velocity gradient the momentum equation sees
+        // Deformation at the start of the step, from the membrane points and
+        // their reference positions; the outer iterations advance it by the
+        // cell velocity gradient the momentum equation sees
         const tensorField Fn(F.primitiveField());
 
         bool converged = false;
@@ -226,16 +228,19 @@ int main(int argc, char *argv[])
 
         // Converged: the deformation takes its new value, membrane points
         // their new positions, the fluid mesh follows
-        solid.advanceDeformation(Fn, fvc::grad(U)(), runTime.deltaTValue(), F);
         {
             const pointField pointU
             (
                 volPointInterpolation::New(mesh).interpolate(U)().primitiveField()
             );
-            const pointField positions
+            pointField positions
             (
                 motion.advanceMembrane(points0, pointU, runTime.deltaTValue())
             );
+            if (conserveMembraneCells)
+            {
+                info.membraneVolumeError = membraneVolumes.apply(positions, motion);
+            }
             mesh.movePoints(motion.newPoints(positions));
         }
 
@@ -258,6 +263,8 @@ int main(int argc, char *argv[])
             }
             mesh.movePoints(corrected);
         }
+        F.primitiveFieldRef() = solid.deformationGradients(mesh.points());
+        F.correctBoundaryConditions();
 
         const scalarField cosOrtho
         (

@@ -19,6 +19,8 @@ const label nPressureCorr = rbcDict.getOrDefault<label>("nCorrectors", 1);
 // the converged solution
 const scalar elasticViscosityFactor = rbcDict.getOrDefault<scalar>("elasticViscosityFactor", 1.0);
 const bool conserveVolume = rbcDict.getOrDefault<bool>("conserveVolume", true);
+// keep every membrane cell's volume (membraneCellVolumes says why)
+const bool conserveMembraneCells = rbcDict.getOrDefault<bool>("conserveMembraneCells", true);
 const bool consistent = rbcDict.getOrDefault<bool>("consistent", false);
 
 const bool adaptive = runTime.controlDict().getOrDefault<bool>("adjustTimeStep", true);

@@ -49,7 +49,8 @@ Foam::redCellMeasures::redCellMeasures
     OFstream& os = out_();
     os  << "time_s,dt_s,p_inlet_Pa,p_outlet_Pa,flow_rate_m3_s,resistance_Pa_s_m3,"
         << "max_non_orthogonality_deg,max_skewness,outer_iterations,"
-        << "velocity_change,pressure_residual,momentum_residual,wall_time_s";
+        << "velocity_change,pressure_residual,momentum_residual,wall_time_s,"
+        << "membrane_cell_volume_error";
     for (label k = 0; k < solid.nRedCells(); ++k)
     {
         const word s("_" + Foam::name(k));
@@ -116,7 +117,8 @@ void Foam::redCellMeasures::write
         << pOut << ',' << Q << ',' << (mag(Q) > VSMALL ? (pIn - pOut)/Q : 0)
         << ',' << info.maxNonOrthogonality << ',' << info.maxSkewness << ','
         << info.outerIterations << ',' << info.velocityChange << ','
-        << info.pressureResidual << ',' << info.momentumResidual << ',' << info.wallTime;
+        << info.pressureResidual << ',' << info.momentumResidual << ',' << info.wallTime
+        << ',' << info.membraneVolumeError;
 
     const pointField& pts = mesh_.points();
     for (label k = 0; k < solid_.nRedCells(); ++k)

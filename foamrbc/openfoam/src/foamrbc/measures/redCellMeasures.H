@@ -33,6 +33,9 @@ struct stepInfo
     scalar maxSkewness = 0;
     scalar flowRate = 0;
     scalar wallTime = 0;
+    //- Largest relative volume error of a membrane cell after the points
+    //  moved, before membraneCellVolumes restored it
+    scalar membraneVolumeError = 0;
     //- Relative volume restored per red cell this step (s^3 - 1)
     scalarList volumeCorrection;
 };

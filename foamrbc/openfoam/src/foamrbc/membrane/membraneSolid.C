@@ -218,22 +218,6 @@ Foam::label Foam::membraneSolid::stress
 }
 
 
-void Foam::membraneSolid::advanceDeformation
-(
-    const tensorField& Fn,
-    const volTensorField& gradU,
-    scalar dt,
-    volTensorField& F
-) const
-{
-    for (const label celli : isMembraneCell_)
-    {
-        F[celli] = (tensor::I + dt*gradU[celli].T()) & Fn[celli];
-    }
-    F.correctBoundaryConditions();
-}
-
-
 void Foam::membraneSolid::write() const
 {
     pointIOField out

@@ -100,15 +100,6 @@ public:
         volScalarField& secantModulus
     ) const;
 
-    //- F <- (I + dt L) Fn in membrane cells
-    void advanceDeformation
-    (
-        const tensorField& Fn,
-        const volTensorField& gradU,
-        scalar dt,
-        volTensorField& F
-    ) const;
-
     //- Write the reference configuration (with the mesh, for restarts)
     void write() const;
 };

@@ -1,0 +1,72 @@
+/*---------------------------------------------------------------------------*\
+Class
+    Foam::membraneCellVolumes
+
+Description
+    Keeps the volume of every membrane cell at its value on the initial mesh
+    (constant/polyMesh/points): the membrane is incompressible, and its cells
+    are material.
+
+    Why: the membrane points move with velocities interpolated from cell
+    centres, which are not the divergence-free face fluxes; in the 67 nm
+    membrane cells, where the elastic force and the pressure jump, the two
+    differ most. Without a constraint the rim of a parachute lost 80 % of its
+    membrane cell volume in 46 ms (det F 0.2) and the run stopped on a folded
+    cell; the isochoric elastic law does not resist it, nor can any isotropic
+    stress (the pressure absorbs it).
+
+    How: after the points have moved, project them onto the constraints
+    V_c(x) = V_c0 by Kaczmarz sweeps, c over the membrane cells: each sweep
+    moves the meridian points of one cell along the gradient of its volume,
+    x <- x - (V_c - V_c0) g/|g|^2. On the wedge a cell's volume is
+    proportional to the first moment int r dA of its meridian polygon (the
+    cell's front wedge face), so the constraint is two-dimensional; points on
+    the back wedge plane follow their front twins, axis points keep r = 0.
+    The move is the smallest that restores the volumes: it is mostly across
+    the membrane (the gradient of a thin cell's volume is normal to its long
+    faces), i.e. it restores the thickness.
+\*---------------------------------------------------------------------------*/
+
+#ifndef foamrbc_membraneCellVolumes_H
+#define foamrbc_membraneCellVolumes_H
+
+#include "fvMesh.H"
+#include "membraneSolid.H"
+
+namespace Foam
+{
+
+class membraneMeshMotion;
+
+class membraneCellVolumes
+{
+    const fvMesh& mesh_;
+
+    //- Ordered points of each membrane cell's front wedge face
+    List<labelList> polygons_;
+
+    //- Front point of every point (itself on the front plane and the axis)
+    labelList frontTwin_;
+
+    //- int r dA of each polygon on the initial mesh
+    scalarField moment0_;
+
+    static scalar moment(const labelList& poly, const List<vector2D>& m);
+
+public:
+
+    membraneCellVolumes
+    (
+        const fvMesh& mesh,
+        const membraneSolid& solid,
+        const pointField& initialPoints
+    );
+
+    //- Project the points x onto the membrane cell volume constraints;
+    //  returns the largest relative volume error before the projection
+    scalar apply(pointField& x, const membraneMeshMotion& motion) const;
+};
+
+} // End namespace Foam
+
+#endif
