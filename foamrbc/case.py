@@ -70,7 +70,47 @@ def _outlet_velocity_entry(polymesh_dir: Path, radius: float, flow_rate: float) 
         r_out.append(r.max())
     u = poiseuille_face_velocity(np.array(r_in), np.array(r_out), radius, flow_rate)
     body = "\n".join(f"({ux:.15g} 0 0)" for ux in u)
-    return f"nonuniform List<vector>\n{len(u)}\n(\n{body}\n)"
+    return f"type fixedValue; value nonuniform List<vector>\n{len(u)}\n(\n{body}\n);"
+
+
+def _outlet_velocity_bc(scene: dict, polymesh_dir: Path, radius: float, flow_rate: float) -> str:
+    """The outlet's velocity condition: the fixed profile of a fixed window (standard ALE), or
+    rbcFoam's capillaryPoiseuilleVelocity, the same profile re-evaluated for the outlet's current
+    radius as the camera window travels (the flow rate held whatever the local radius)."""
+    if is_camera(scene):
+        return f"type capillaryPoiseuilleVelocity; flowRate {flow_rate:.10g}; value uniform (0 0 0);"
+    return _outlet_velocity_entry(polymesh_dir, radius, flow_rate)
+
+
+def is_camera(scene: dict) -> bool:
+    """Whether rbcFoam runs the case in the camera frame (cells and ``physics.frame: camera``)."""
+    return application(scene) == "rbcFoam" and scene["physics"]["frame"] == "camera"
+
+
+#: spacing of the capillary profile table rbcFoam's camera interpolates linearly: the wall is off
+#: the exact R(x) by at most R'' h^2/8, below 1e-5 um for the shipped profiles (R'' < 4e3 1/m)
+PROFILE_SPACING = 0.1 * layout.UM
+
+
+def camera_properties(scene: dict) -> str:
+    """constant/cameraProperties: the frame, the scene's initial window start and R(x) as a table
+    over the capillary and the initial window (rbcFoam clamps R beyond the table's ends)."""
+    profile = layout.capillary_profile(scene)
+    win = layout.window(scene)
+    cap = scene["capillary"]
+    lo = min(cap["start_um"] * layout.UM, win.x_min)
+    hi = max(cap["end_um"] * layout.UM, win.x_max)
+    x = np.linspace(lo, hi, int(np.ceil((hi - lo) / PROFILE_SPACING)) + 1)
+    r = np.asarray(profile.radius(x), dtype=float)
+    rows = "\n".join(f"({xi:.15g} {ri:.15g})" for xi, ri in zip(x, r))
+    return (
+        "FoamFile { version 2.0; format ascii; class dictionary; object cameraProperties; }\n\n"
+        "// The camera frame (foamrbc make-case): the mesh travels with the cells' mean axial\n"
+        "// displacement and fits the wall to R(x) below (linear between rows, constant beyond)\n"
+        "frame           camera;\n"
+        f"windowStart     {win.x_min:.15g};   // [m] lab x of the initial window's inlet\n"
+        f"profile\n{len(x)}\n(\n{rows}\n);\n"
+    )
 
 
 def _template_values(scene: dict, polymesh_dir: Path) -> dict:
@@ -104,7 +144,7 @@ def _template_values(scene: dict, polymesh_dir: Path) -> dict:
         "n_cells": n,
         "last_cell": max(n - 1, 0),
         "flow_rate": f"{q:.10g}",
-        "outlet_velocity": _outlet_velocity_entry(polymesh_dir, float(profile.radius(win.x_max)), q),
+        "outlet_velocity": _outlet_velocity_bc(scene, polymesh_dir, float(profile.radius(win.x_max)), q),
         # simpleFoam solves for p/rho, rbcFoam for the pressure itself
         "p_dimensions": "[0 2 -2 0 0 0 0]" if steady else "[1 -1 -2 0 0 0 0]",
         "p_meaning": "kinematic pressure p/rho [m^2/s^2]" if steady else "pressure [Pa]",
@@ -179,6 +219,8 @@ def make_case(scene: dict, case_dir: Path | str, *, force: bool = False, progres
     t_write = time.time()
 
     values = write_templates(scene, case_dir)
+    if is_camera(scene):
+        (case_dir / "constant" / "cameraProperties").write_text(camera_properties(scene))
     summary.update(
         application=values["application"],
         window_um=[win.x_min * 1e6, win.x_max * 1e6],

@@ -22,8 +22,11 @@ surfaceScalarField phi
 );
 
 membraneSolid solid(mesh);
-membraneMeshMotion motion(mesh, solid);
-redCellMeasures measures(mesh, solid);
+// Standard ALE, or the camera frame when constant/cameraProperties says so
+autoPtr<membraneMeshMotion> motionPtr(cameraMeshMotion::New(mesh, solid));
+membraneMeshMotion& motion = motionPtr();
+const cameraMeshMotion* camera = dynamic_cast<const cameraMeshMotion*>(&motion);
+redCellMeasures measures(mesh, solid, camera != nullptr);
 
 // Viscosity per zone: plasma, cytosol_k, membrane_k (transportProperties)
 IOdictionary transportProperties

@@ -24,6 +24,7 @@ Description
 #include "fvCFD.H"
 #include "membraneSolid.H"
 #include "membraneMeshMotion.H"
+#include "cameraMeshMotion.H"
 #include "redCellMeasures.H"
 #include "reconstructFlux.H"
 #include "elasticForceFlux.H"
@@ -278,6 +279,7 @@ int main(int argc, char *argv[])
         info.flowRate =
             outletPatch >= 0 ? measures.revolution()*gSum(phi.boundaryField()[outletPatch]) : 0;
         info.wallTime = runTime.elapsedClockTime();
+        if (camera) camera->record(info, points0, runTime.deltaTValue());
         measures.write(U, p, phi, info);
 
         Info<< "    outer iterations " << outer << ", velocity change "

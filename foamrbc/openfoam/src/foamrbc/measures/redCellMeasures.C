@@ -5,14 +5,16 @@
 Foam::redCellMeasures::redCellMeasures
 (
     const fvMesh& mesh,
-    const membraneSolid& solid
+    const membraneSolid& solid,
+    bool camera
 )
 :
     mesh_(mesh),
     solid_(solid),
     revolution_(1),
     inletPatch_(mesh.boundaryMesh().findPatchID("inlet")),
-    outletPatch_(mesh.boundaryMesh().findPatchID("outlet"))
+    outletPatch_(mesh.boundaryMesh().findPatchID("outlet")),
+    camera_(camera)
 {
     // Wedge angle from any off-axis point: the mesh is symmetric about z = 0
     for (const point& p : mesh.points())
@@ -50,6 +52,10 @@ Foam::redCellMeasures::redCellMeasures
     os  << "time_s,dt_s,p_inlet_Pa,p_outlet_Pa,flow_rate_m3_s,resistance_Pa_s_m3,"
         << "max_non_orthogonality_deg,max_skewness,outer_iterations,"
         << "velocity_change,pressure_residual,momentum_residual,wall_time_s";
+    if (camera_)
+    {
+        os  << ",camera_position_m,camera_velocity_m_s,camera_shift_m";
+    }
     for (label k = 0; k < solid.nRedCells(); ++k)
     {
         const word s("_" + Foam::name(k));
@@ -117,6 +123,10 @@ void Foam::redCellMeasures::write
         << ',' << info.maxNonOrthogonality << ',' << info.maxSkewness << ','
         << info.outerIterations << ',' << info.velocityChange << ','
         << info.pressureResidual << ',' << info.momentumResidual << ',' << info.wallTime;
+    if (camera_)
+    {
+        os  << ',' << info.cameraPosition << ',' << info.cameraVelocity << ',' << info.cameraShift;
+    }
 
     const pointField& pts = mesh_.points();
     for (label k = 0; k < solid_.nRedCells(); ++k)

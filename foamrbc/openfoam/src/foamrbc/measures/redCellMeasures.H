@@ -33,6 +33,11 @@ struct stepInfo
     scalar maxSkewness = 0;
     scalar flowRate = 0;
     scalar wallTime = 0;
+    //- Camera frame only: m_c, U_c over the step and the window's axial
+    //  shift from the scene's initial window
+    scalar cameraPosition = 0;
+    scalar cameraVelocity = 0;
+    scalar cameraShift = 0;
     //- Relative volume restored per red cell this step (s^3 - 1)
     scalarList volumeCorrection;
 };
@@ -43,13 +48,15 @@ class redCellMeasures
     const membraneSolid& solid_;
     scalar revolution_;
     label inletPatch_, outletPatch_;
+    //- Camera frame: write the camera columns
+    bool camera_;
     autoPtr<OFstream> out_;
 
     scalar patchMean(const volScalarField& p, label patchi) const;
 
 public:
 
-    redCellMeasures(const fvMesh& mesh, const membraneSolid& solid);
+    redCellMeasures(const fvMesh& mesh, const membraneSolid& solid, bool camera = false);
 
     //- Full revolution over wedge angle
     scalar revolution() const { return revolution_; }

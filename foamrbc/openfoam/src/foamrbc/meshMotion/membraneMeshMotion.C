@@ -135,19 +135,30 @@ Foam::labelList Foam::membraneMeshMotion::readFixedPatches
 }
 
 
-Foam::scalar Foam::membraneMeshMotion::wallRadius(scalar x) const
+Foam::scalar Foam::membraneMeshMotion::interpolate
+(
+    const scalarField& xs,
+    const scalarField& ys,
+    scalar x
+)
 {
-    if (wallX_.empty()) return 0;
-    if (x <= wallX_.first()) return wallR_.first();
-    if (x >= wallX_.last()) return wallR_.last();
-    label lo = 0, hi = wallX_.size() - 1;
+    if (xs.empty()) return 0;
+    if (x <= xs.first()) return ys.first();
+    if (x >= xs.last()) return ys.last();
+    label lo = 0, hi = xs.size() - 1;
     while (hi - lo > 1)
     {
         const label mid = (lo + hi)/2;
-        (wallX_[mid] <= x ? lo : hi) = mid;
+        (xs[mid] <= x ? lo : hi) = mid;
     }
-    const scalar w = (x - wallX_[lo])/max(wallX_[hi] - wallX_[lo], VSMALL);
-    return (1 - w)*wallR_[lo] + w*wallR_[hi];
+    const scalar w = (x - xs[lo])/max(xs[hi] - xs[lo], VSMALL);
+    return (1 - w)*ys[lo] + w*ys[hi];
+}
+
+
+Foam::scalar Foam::membraneMeshMotion::wallRadius(scalar x) const
+{
+    return interpolate(wallX_, wallR_, x);
 }
 
 
@@ -189,26 +200,27 @@ void Foam::membraneMeshMotion::dilate
 }
 
 
-Foam::tmp<Foam::pointField> Foam::membraneMeshMotion::newPoints
+Foam::tmp<Foam::volScalarField> Foam::membraneMeshMotion::smoothingDiffusivity
 (
     const pointField& membranePositions
-)
+) const
 {
-    const bitSet& isMembrane = solid_.isMembranePoint();
-    const bitSet& isMembraneCell = solid_.isMembraneCell();
-
     // Distance of each cell to the nearest membrane point sets the smoothing
     // diffusivity (brute force: a few hundred membrane points)
     DynamicList<point> membranePts;
-    for (const label pointi : isMembrane) membranePts.append(membranePositions[pointi]);
+    for (const label pointi : solid_.isMembranePoint()) membranePts.append(membranePositions[pointi]);
 
-    volScalarField diffusivity
+    tmp<volScalarField> tdiffusivity
     (
-        IOobject("meshDiffusivity", mesh_.time().timeName(), mesh_),
-        mesh_,
-        dimensionedScalar("one", dimless, 1.0),
-        "zeroGradient"
+        new volScalarField
+        (
+            IOobject("meshDiffusivity", mesh_.time().timeName(), mesh_),
+            mesh_,
+            dimensionedScalar("one", dimless, 1.0),
+            "zeroGradient"
+        )
     );
+    volScalarField& diffusivity = tdiffusivity.ref();
     const scalar h = Foam::cbrt(gMin(mesh_.V()));
     forAll(mesh_.C(), celli)
     {
@@ -217,18 +229,46 @@ Foam::tmp<Foam::pointField> Foam::membraneMeshMotion::newPoints
         diffusivity[celli] = 1.0/(d2 + sqr(h));
     }
     diffusivity.correctBoundaryConditions();
+    return tdiffusivity;
+}
+
+
+void Foam::membraneMeshMotion::heldMembraneCells
+(
+    const pointField& membranePositions,
+    const vector& offset,
+    labelList& cells,
+    vectorField& values
+) const
+{
+    cells = solid_.isMembraneCell().toc();
+    values.setSize(cells.size());
+    values = Zero;
+    forAll(cells, i)
+    {
+        const labelList& pts = mesh_.cellPoints()[cells[i]];
+        for (const label p : pts) values[i] += membranePositions[p] - points0_[p];
+        values[i] /= pts.size();
+        values[i] -= offset;
+    }
+}
+
+
+Foam::tmp<Foam::pointField> Foam::membraneMeshMotion::newPoints
+(
+    const pointField& membranePositions
+)
+{
+    const bitSet& isMembrane = solid_.isMembranePoint();
+
+    const tmp<volScalarField> diffusivity(smoothingDiffusivity(membranePositions));
 
     // Membrane cells are held at their material displacement
-    labelList heldCells(isMembraneCell.toc());
-    vectorField heldValues(heldCells.size(), Zero);
-    forAll(heldCells, i)
-    {
-        const labelList& pts = mesh_.cellPoints()[heldCells[i]];
-        for (const label p : pts) heldValues[i] += membranePositions[p] - points0_[p];
-        heldValues[i] /= pts.size();
-    }
+    labelList heldCells;
+    vectorField heldValues;
+    heldMembraneCells(membranePositions, Zero, heldCells, heldValues);
 
-    fvVectorMatrix dEqn(fvm::laplacian(diffusivity, cellDisplacement_));
+    fvVectorMatrix dEqn(fvm::laplacian(diffusivity(), cellDisplacement_));
     dEqn.setValues(heldCells, heldValues);
     dEqn.solve(mesh_.solverDict("cellDisplacement"));
 

@@ -14,8 +14,9 @@ Description
     Everything is done in meridian coordinates (x, r): a point keeps its
     wedge angle, so the wedge stays planar whatever the displacement.
 
-    The camera frame will slot in here: its mesh is the reference mesh
-    translated by m_c plus a bearing solved the same way.
+    The camera frame (cameraMeshMotion) derives from this class: its mesh is
+    the reference mesh translated by the cells' mean axial displacement plus
+    a bearing smoothed with the same diffusivity.
 
     Optional, in constant/membraneProperties:
         meshMotion { fixedPatches (inlet outlet); }
@@ -39,6 +40,8 @@ namespace Foam
 
 class membraneMeshMotion
 {
+protected:
+
     fvMesh& mesh_;
     const membraneSolid& solid_;
 
@@ -63,12 +66,31 @@ class membraneMeshMotion
 
     scalar wallRadius(scalar x) const;
 
+    //- Piecewise-linear y(x) of a table sorted in x, constant beyond its ends
+    static scalar interpolate(const scalarField& xs, const scalarField& ys, scalar x);
+
     //- Patch indices named by meshMotion.fixedPatches (empty without it)
     static labelList readFixedPatches(const fvMesh& mesh, const dictionary& dict);
+
+    //- Smoothing diffusivity 1/(d^2 + h^2) on the mesh's current cell
+    //  centres, d the distance to the nearest of the membrane points given
+    tmp<volScalarField> smoothingDiffusivity(const pointField& membranePositions) const;
+
+    //- The membrane cells and the displacement they are held at: the mean
+    //  over each cell's points of (membrane position - initial point) - offset
+    void heldMembraneCells
+    (
+        const pointField& membranePositions,
+        const vector& offset,
+        labelList& cells,
+        vectorField& values
+    ) const;
 
 public:
 
     membraneMeshMotion(fvMesh& mesh, const membraneSolid& solid);
+
+    virtual ~membraneMeshMotion() = default;
 
     //- Meridian coordinates (x, r) of a point
     static vector2D meridian(const point& p)
@@ -97,7 +119,7 @@ public:
     void dilate(pointField& x, const labelList& cellPoints, scalar xc, scalar s) const;
 
     //- New mesh points for the given membrane point positions
-    tmp<pointField> newPoints(const pointField& membranePositions);
+    virtual tmp<pointField> newPoints(const pointField& membranePositions);
 };
 
 } // End namespace Foam

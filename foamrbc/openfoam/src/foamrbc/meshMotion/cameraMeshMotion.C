@@ -1,0 +1,240 @@
+#include "cameraMeshMotion.H"
+#include "fvm.H"
+#include "volPointInterpolation.H"
+#include "wedgeFvPatch.H"
+#include "wallFvPatch.H"
+#include "IOdictionary.H"
+
+Foam::autoPtr<Foam::membraneMeshMotion> Foam::cameraMeshMotion::New
+(
+    fvMesh& mesh,
+    const membraneSolid& solid
+)
+{
+    IOobject io
+    (
+        "cameraProperties", mesh.time().constant(), mesh,
+        IOobject::MUST_READ, IOobject::NO_WRITE, false
+    );
+    if (io.typeHeaderOk<IOdictionary>(true))
+    {
+        const IOdictionary dict(io);
+        const word frame(dict.get<word>("frame"));
+        if (frame == "camera")
+        {
+            Info<< "Mesh motion: camera frame (constant/cameraProperties)" << endl;
+            return autoPtr<membraneMeshMotion>(new cameraMeshMotion(mesh, solid, dict));
+        }
+        if (frame != "ale")
+        {
+            FatalIOErrorInFunction(dict)
+                << "cameraProperties: frame = " << frame
+                << ": allowed values are camera, ale" << exit(FatalIOError);
+        }
+    }
+    Info<< "Mesh motion: standard ALE (lab frame)" << endl;
+    return autoPtr<membraneMeshMotion>(new membraneMeshMotion(mesh, solid));
+}
+
+
+Foam::cameraMeshMotion::cameraMeshMotion
+(
+    fvMesh& mesh,
+    const membraneSolid& solid,
+    const dictionary& cameraDict
+)
+:
+    membraneMeshMotion(mesh, solid),
+    windowStart_(cameraDict.get<scalar>("windowStart")),
+    referencePosition_(position(points0_)),
+    bearing_
+    (
+        IOobject
+        (
+            "cameraBearing",
+            mesh.time().timeName(),
+            mesh,
+            IOobject::NO_READ,
+            IOobject::NO_WRITE
+        ),
+        mesh,
+        dimensionedVector(dimLength, Zero),
+        [&]()
+        {
+            // the wall's bearing is set (fitted to the local radius), the
+            // ends slide (xi.n = 0), front/back are the wedge
+            wordList types(mesh.boundary().size(), "slip");
+            forAll(mesh.boundary(), patchi)
+            {
+                if (isA<wedgeFvPatch>(mesh.boundary()[patchi]))
+                {
+                    types[patchi] = "wedge";
+                }
+                else if (isA<wallFvPatch>(mesh.boundary()[patchi]))
+                {
+                    types[patchi] = "fixedValue";
+                }
+            }
+            return types;
+        }()
+    )
+{
+    const List<vector2D> table(cameraDict.get<List<vector2D>>("profile"));
+    if (table.size() < 2)
+    {
+        FatalIOErrorInFunction(cameraDict)
+            << "cameraProperties: profile has " << table.size()
+            << " (x R) rows; it needs at least 2" << exit(FatalIOError);
+    }
+    profileX_.setSize(table.size());
+    profileR_.setSize(table.size());
+    forAll(table, i)
+    {
+        profileX_[i] = table[i].x();
+        profileR_[i] = table[i].y();
+        if (profileR_[i] <= 0 || (i > 0 && profileX_[i] <= profileX_[i - 1]))
+        {
+            FatalIOErrorInFunction(cameraDict)
+                << "cameraProperties: profile row " << i << " " << table[i]
+                << ": R must be > 0 and x strictly increasing" << exit(FatalIOError);
+        }
+    }
+    if (fixedPatches_.size())
+    {
+        FatalIOErrorInFunction(solid.dict())
+            << "membraneProperties: meshMotion.fixedPatches pins points in the lab frame;"
+            << " the camera frame moves every point (use frame ale)" << exit(FatalIOError);
+    }
+    forAll(mesh.boundary(), patchi)
+    {
+        if (isA<wallFvPatch>(mesh.boundary()[patchi])) wallPatches_.append(patchi);
+    }
+    Info<< "cameraMeshMotion: reference camera position " << referencePosition_
+        << " m, window shift " << windowShift(mesh.points()) << " m, profile "
+        << profileX_.first() << " .. " << profileX_.last() << " m ("
+        << table.size() << " rows)" << endl;
+}
+
+
+Foam::scalar Foam::cameraMeshMotion::capillaryRadius(scalar x) const
+{
+    return interpolate(profileX_, profileR_, x);
+}
+
+
+Foam::scalar Foam::cameraMeshMotion::position(const pointField& points) const
+{
+    scalar sum = 0;
+    label n = 0;
+    for (const label pointi : solid_.isMembranePoint())
+    {
+        sum += points[pointi].x();
+        ++n;
+    }
+    return sum/max(n, 1);
+}
+
+
+Foam::scalar Foam::cameraMeshMotion::windowShift(const pointField& points) const
+{
+    const label inlet = mesh_.boundaryMesh().findPatchID("inlet");
+    scalar x = GREAT;
+    if (inlet >= 0)
+    {
+        for (const label pointi : mesh_.boundaryMesh()[inlet].meshPoints())
+        {
+            x = min(x, points[pointi].x());
+        }
+    }
+    else
+    {
+        x = gMin(points.component(vector::X)());
+    }
+    return x - windowStart_;
+}
+
+
+void Foam::cameraMeshMotion::record
+(
+    stepInfo& info,
+    const pointField& pointsStart,
+    scalar dt
+) const
+{
+    info.cameraPosition = position(mesh_.points());
+    info.cameraVelocity = (info.cameraPosition - position(pointsStart))/dt;
+    info.cameraShift = windowShift(mesh_.points());
+}
+
+
+Foam::tmp<Foam::pointField> Foam::cameraMeshMotion::newPoints
+(
+    const pointField& membranePositions
+)
+{
+    const bitSet& isMembrane = solid_.isMembranePoint();
+
+    // The rigid translation: the membrane's mean axial displacement from
+    // the reference mesh
+    const scalar s = position(membranePositions) - referencePosition_;
+
+    // The bearing is solved on the reference geometry with the reference
+    // membrane, so the operator never changes and the translation stays out
+    mesh_.movePoints(points0_);
+    const tmp<volScalarField> diffusivity(smoothingDiffusivity(points0_));
+
+    labelList heldCells;
+    vectorField heldValues;
+    heldMembraneCells(membranePositions, vector(s, 0, 0), heldCells, heldValues);
+
+    // Wall faces: the radial bearing that takes the reference wall to the
+    // local radius at the same camera-frame axial position
+    for (const label patchi : wallPatches_)
+    {
+        const vectorField& Cf = mesh_.boundary()[patchi].Cf();
+        vectorField values(Cf.size(), Zero);
+        forAll(Cf, facei)
+        {
+            const vector2D m(meridian(Cf[facei]));
+            if (m.y() > VSMALL)
+            {
+                const vector dir(0, Cf[facei].y()/m.y(), Cf[facei].z()/m.y());
+                values[facei] = (capillaryRadius(m.x() + s) - wallRadius(m.x()))*dir;
+            }
+        }
+        bearing_.boundaryFieldRef()[patchi] == values;
+    }
+
+    fvVectorMatrix dEqn(fvm::laplacian(diffusivity(), bearing_));
+    dEqn.setValues(heldCells, heldValues);
+    dEqn.solve(mesh_.solverDict("cellDisplacement"));
+
+    const pointField pointBearing
+    (
+        volPointInterpolation::New(mesh_).interpolate(bearing_)().primitiveField()
+    );
+
+    tmp<pointField> tnew(new pointField(mesh_.nPoints()));
+    pointField& xNew = tnew.ref();
+    forAll(xNew, pointi)
+    {
+        if (isMembrane.test(pointi))
+        {
+            xNew[pointi] = membranePositions[pointi];
+            continue;
+        }
+        const vector2D m0(meridian(points0_[pointi]));
+        const vector& d = pointBearing[pointi];
+        scalar x = m0.x() + s + d.x();
+        scalar r = m0.y() + (d & radialDir_[pointi]);
+        if (onEnds_.test(pointi)) x = m0.x() + s;       // ends: slide radially
+        if (onAxis_.test(pointi)) r = 0;                // axis: slide along it
+        if (onWall_.test(pointi))
+        {
+            x = m0.x() + s;                              // camera-frame x kept
+            r = capillaryRadius(x);                      // on the local wall
+        }
+        xNew[pointi] = onWedge(pointi, x, max(r, 0));
+    }
+    return tnew;
+}
