@@ -7,7 +7,8 @@ the membrane points (plus each cell's target volume, ``constant/redCellVolumes0`
 change). So a remesh:
 
 1. reads each membrane's current outer and inner surface (ordered meridian polylines, axis to axis)
-   and meshes the capillary afresh around them with the same band of ``membrane_layers`` quads: the
+   and meshes the capillary afresh around them (in the camera frame, the window where the camera is
+   now: the new mesh is the camera's new reference mesh, whose translation starts from zero) with the same band of ``membrane_layers`` quads: the
    membrane's surface points are kept exactly, its interior layer points are re-interpolated
    straight across (they were, to round-off, before);
 2. maps F (new membrane cell <- nearest old membrane cell of the same red cell), the reference
@@ -34,7 +35,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from . import layout
-from .case import write_templates
+from .case import is_camera, write_templates
 from .errors import FoamrbcError
 from .foam.fields import read_internal_field, write_tensor_field, write_vector_list
 from .mesh.measure import PolyMesh, faces_between, read_points, read_polymesh, zone_points
@@ -132,6 +133,10 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
     contours = [membrane_surfaces(old, points, k) for k in range(n_red)]
 
     win = layout.window(scene)
+    if is_camera(scene):
+        # the camera window is where the camera is now: the scene's window carried by the
+        # translation, i.e. between the current inlet and outlet planes (they stay planar)
+        win = layout.Window(float(points[:, 0].min()), float(points[:, 0].max()))
     mesh_cfg = scene["mesh"]
 
     def mesh_around(surfaces):

@@ -150,9 +150,6 @@ def set_aside_incomplete_times(case: Path) -> list[str]:
 def _run_cells(case: Path, scene: dict, marker: Path) -> None:
     from .rbcfoam_run import run_rbcfoam
 
-    if scene["physics"]["frame"] == "camera":
-        print(f"{case}: note: the camera frame is not implemented yet; the mesh stays in the lab frame "
-              "(standard ALE) and the run stops when the cells reach the end of the window", file=sys.stderr)
     from .post.results import ResultsWriter
     from .remesh import remesh
 

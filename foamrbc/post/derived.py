@@ -7,10 +7,11 @@
   plasma-only Poiseuille resistance of the same window, ∫ 8 μ / (π R(x)⁴) dx;
 * mesh quality against position; volume and area drift.
 
-The camera does not exist yet: ``camera_position_m``/``camera_velocity_m_s`` are
-taken from the results when the solver records them (U_c from dm_c/dt when only
-m_c is there) and are None otherwise; nothing is made up for them. Without a
-camera the mesh coordinates are lab coordinates, so a cell's position is its
+In the camera frame rbcFoam records ``camera_position_m``, ``camera_velocity_m_s``
+and ``camera_shift_m`` (the window's translation); they are taken from the results
+when recorded (U_c from dm_c/dt when only m_c is there) and are None otherwise
+(standard ALE); nothing is made up for them. In both frames the mesh coordinates are
+lab coordinates (the camera mesh moves through the lab), so a cell's position is its
 stored centroid.
 """
 
@@ -94,7 +95,9 @@ def window_bounds(results: Results, camera_position_m: np.ndarray | None) -> tup
     """Lab-frame ends of the meshed window at each step: fixed, or carried by the camera."""
     win = layout.window(results.scene)
     shift = np.zeros(results.n_steps)
-    if camera_position_m is not None:
+    if "camera_shift_m" in results.steps:
+        shift = results.steps["camera_shift_m"]  # recorded by rbcFoam: the inlet's lab x - its initial x
+    elif camera_position_m is not None:
         shift = camera_position_m - camera_position_m[0]
     return win.x_min + shift, win.x_max + shift
 

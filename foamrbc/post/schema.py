@@ -54,6 +54,7 @@ DESCRIPTIONS = {
     "wall_time_s": "wall-clock time since the solver (re)started",
     "camera_position_m": "camera position m_c (lab frame)",
     "camera_velocity_m_s": "camera velocity U_c = dm_c/dt",
+    "camera_shift_m": "axial translation of the camera window from the scene's initial window (lab frame)",
     "centroid_x_m": "volume-weighted axial centroid of membrane_k + cytosol_k",
     "velocity_x_m_s": "volume-weighted mean axial velocity of membrane_k + cytosol_k",
     "length_m": "axial extent L of the membrane",

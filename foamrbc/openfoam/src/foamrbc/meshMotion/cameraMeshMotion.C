@@ -4,6 +4,7 @@
 #include "wedgeFvPatch.H"
 #include "wallFvPatch.H"
 #include "IOdictionary.H"
+#include "fixedNormalSlipFvPatchFields.H"
 
 Foam::autoPtr<Foam::membraneMeshMotion> Foam::cameraMeshMotion::New
 (
@@ -61,8 +62,9 @@ Foam::cameraMeshMotion::cameraMeshMotion
         dimensionedVector(dimLength, Zero),
         [&]()
         {
-            // the wall's bearing is set (fitted to the local radius), the
-            // ends slide (xi.n = 0), front/back are the wedge
+            // the wall's normal bearing is set (fitted to the local radius)
+            // and its points slide along it, the ends slide (xi.n = 0),
+            // front/back are the wedge
             wordList types(mesh.boundary().size(), "slip");
             forAll(mesh.boundary(), patchi)
             {
@@ -72,7 +74,7 @@ Foam::cameraMeshMotion::cameraMeshMotion
                 }
                 else if (isA<wallFvPatch>(mesh.boundary()[patchi]))
                 {
-                    types[patchi] = "fixedValue";
+                    types[patchi] = "fixedNormalSlip";
                 }
             }
             return types;
@@ -178,17 +180,17 @@ Foam::tmp<Foam::pointField> Foam::cameraMeshMotion::newPoints
     // the reference mesh
     const scalar s = position(membranePositions) - referencePosition_;
 
-    // The bearing is solved on the reference geometry with the reference
-    // membrane, so the operator never changes and the translation stays out
-    mesh_.movePoints(points0_);
-    const tmp<volScalarField> diffusivity(smoothingDiffusivity(points0_));
+    // The bearing xi (total, from the reference mesh, without the
+    // translation) smoothed on the current mesh, as the standard ALE's
+    const tmp<volScalarField> diffusivity(smoothingDiffusivity(membranePositions));
 
     labelList heldCells;
     vectorField heldValues;
     heldMembraneCells(membranePositions, vector(s, 0, 0), heldCells, heldValues);
 
-    // Wall faces: the radial bearing that takes the reference wall to the
-    // local radius at the same camera-frame axial position
+    // Wall faces: the normal part of the radial bearing that takes the
+    // reference wall to the local radius at the same camera-frame axial
+    // position; the tangential part is free (wall points slide along it)
     for (const label patchi : wallPatches_)
     {
         const vectorField& Cf = mesh_.boundary()[patchi].Cf();
@@ -202,7 +204,10 @@ Foam::tmp<Foam::pointField> Foam::cameraMeshMotion::newPoints
                 values[facei] = (capillaryRadius(m.x() + s) - wallRadius(m.x()))*dir;
             }
         }
-        bearing_.boundaryFieldRef()[patchi] == values;
+        refCast<fixedNormalSlipFvPatchVectorField>
+        (
+            bearing_.boundaryFieldRef()[patchi]
+        ).fixedValue() = values;
     }
 
     fvVectorMatrix dEqn(fvm::laplacian(diffusivity(), bearing_));
@@ -231,8 +236,8 @@ Foam::tmp<Foam::pointField> Foam::cameraMeshMotion::newPoints
         if (onAxis_.test(pointi)) r = 0;                // axis: slide along it
         if (onWall_.test(pointi))
         {
-            x = m0.x() + s;                              // camera-frame x kept
-            r = capillaryRadius(x);                      // on the local wall
+            if (onEnds_.test(pointi)) x = m0.x() + s;   // corners: with the ends
+            r = capillaryRadius(x);                      // wall: slide along R(x)
         }
         xNew[pointi] = onWedge(pointi, x, max(r, 0));
     }

@@ -14,21 +14,29 @@ Description
     over each step). The mesh is the reference mesh (constant/polyMesh)
     translated axially by
         s = m_c(current membrane) - m_c(reference membrane)
-    plus a bearing xi solved on the reference mesh (total, not incremental):
+    plus a bearing xi, a total displacement from the reference mesh (not
+    incremental: no drift):
       - membrane points: xi = material displacement - s e_x (their positions
         are the material's, exactly);
-      - wall points keep their reference axial coordinate in the camera
-        frame, x = x0 + s, and take the local capillary radius R(x) from the
-        tabulated profile of constant/cameraProperties (exactly, to
-        round-off, on R's piecewise-linear interpolation);
+      - wall points: xi.n fits the wall to the local capillary radius (the
+        reference wall taken to R(x0 + s) at the same camera-frame x0) and
+        the points slide along the wall with the smoothed axial bearing, as
+        in the standard ALE, x = x0 + s + xi_x, r = R(x) from the tabulated
+        profile of constant/cameraProperties (exactly, to round-off, on its
+        piecewise-linear interpolation). Keeping x0 + s instead shears the
+        thin rim-wall gap as the parachute's rim falls behind the mean: on
+        the coarse parachute the skewness rose 0.76 -> 3.0 in 4.6 ms;
+        corner points (wall and ends) stay at x0 + s;
       - inlet/outlet points slide radially (xi.n = 0) and axis points along
         the axis.
     The fluid points in between follow by a Laplacian of xi with the same
-    diffusivity as the standard ALE (1/d^2 from the membrane), assembled on
-    the reference geometry with the reference membrane: the rigid
-    translation never goes through the variable-diffusivity solve, and the
-    mesh is a function of the membrane positions alone (no hysteresis, so
-    a restart reproduces it).
+    diffusivity as the standard ALE (1/d^2 from the membrane). The rigid
+    translation never goes through this variable-diffusivity solve. Like the
+    standard ALE's, the operator is assembled on the current mesh; assembled
+    on the reference mesh instead (which makes the mesh a function of the
+    membrane alone) the cytosol's non-orthogonality rose faster: 45.7 -> 63.1
+    deg against 58.3 in 5 ms of the coarse parachute. Camera and standard
+    ALE then give the same cytosol mesh (58.31 deg) on that run.
 
     The fluid velocity stays the lab-frame velocity: rbcFoam is quasi-steady
     Stokes (no ddt, no convection), so the mesh velocity enters nowhere; the
@@ -36,9 +44,10 @@ Description
     frame, and the outlet carries Poiseuille flow for the flow rate Q in its
     current radius (capillaryPoiseuilleVelocity).
 
-    The state of the camera is geometric (the membrane and reference points):
-    nothing to store for a restart, and a remesh around the current membrane
-    makes the new reference mesh, whose translation then starts from zero.
+    The state of the camera is geometric (the membrane and reference points,
+    and the mesh written with each time): nothing else to store for a
+    restart, and a remesh around the current membrane makes the new
+    reference mesh, whose translation then starts from zero.
 
     constant/cameraProperties:
         frame       camera;         // or ale: the standard ALE mesh motion
@@ -69,7 +78,7 @@ class cameraMeshMotion
     //- Camera position of the reference mesh
     scalar referencePosition_;
 
-    //- The bearing xi on the cells of the reference mesh
+    //- The bearing xi (cell values), from the reference mesh
     volVectorField bearing_;
 
     //- Wall patches (fixed-value bearing) and end patches (slip)
