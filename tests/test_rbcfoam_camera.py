@@ -1,0 +1,290 @@
+"""rbcFoam in the camera frame: against the standard ALE, on a varying radius, across a restart.
+
+The camera (docs/rbcFoam.md, "The camera frame"): m_c is the mean axial coordinate of the membrane
+points, the mesh is the reference mesh translated by m_c - m_c(reference) plus a smoothed bearing,
+the wall points lie on the tabulated R(x) of constant/cameraProperties, the outlet carries
+Poiseuille flow for Q in its current radius. Each test is a short run on a coarse mesh with fixed
+steps (the same step sequence in the runs compared).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from foamrbc import layout
+from foamrbc.case import make_case
+from foamrbc.cli import main as cli
+from foamrbc.foam import build, run_program
+from foamrbc.foam.build import built_env
+from foamrbc.mesh.measure import cell_volumes, read_points, read_polymesh, wedge_angle, zone_points
+from foamrbc.scene import load_scene, resolve
+
+pytestmark = [pytest.mark.openfoam, pytest.mark.build,
+              pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
+
+UM = layout.UM
+
+
+def _scene(name: str, frame: str, end_s: float, dt_s: float, write_s: float, **sections) -> dict:
+    raw = load_scene(name)
+    base_dir = raw.pop("_base_dir", None)
+    raw["physics"]["frame"] = frame
+    raw["time"].update({"end_s": end_s, "dt_s": dt_s, "max_dt_s": dt_s, "adaptive": False,
+                        "write_interval_s": write_s})
+    for section, values in sections.items():
+        raw[section].update(values)
+    return resolve(raw, base_dir=base_dir)
+
+
+def _rows(case: Path) -> list[dict[str, float]]:
+    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
+        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+def _times(case: Path) -> list[Path]:
+    return sorted((p for p in case.iterdir() if p.is_dir() and re.fullmatch(r"[0-9.e+-]+", p.name)
+                   and float(p.name) > 0), key=lambda p: float(p.name))
+
+
+def _patch_points(mesh, name: str) -> np.ndarray:
+    patch = mesh.patches[name]
+    offsets = np.concatenate([[0], np.cumsum(mesh.face_sizes)])
+    faces = range(patch["startFace"], patch["startFace"] + patch["nFaces"])
+    return np.unique(np.concatenate([mesh.face_points[offsets[f]:offsets[f + 1]] for f in faces]))
+
+
+def _membrane_mean_x(mesh, points: np.ndarray, n_red: int) -> float:
+    """m_c as rbcFoam defines it: the mean axial coordinate of the membrane cells' points."""
+    pts = np.concatenate([zone_points(mesh, f"membrane_{k}") for k in range(n_red)])
+    return float(points[pts, 0].mean())
+
+
+def _written_meshes(case: Path):
+    """(time, mesh, points) of every written time after 0, remeshes included: a time before a
+    remesh is in history/remesh-N with the mesh it was computed on; a time without polyMesh/points
+    is at its mesh's constant points (the remeshed reference)."""
+    archives = sorted((case / "history").glob("remesh-*"), key=lambda p: int(p.name.split("-")[1])) \
+        if (case / "history").is_dir() else []
+    seen = set()
+    for root in [*archives, case]:
+        mesh = read_polymesh(root / "constant" / "polyMesh")
+        for t in _times(root):
+            if t.name in seen:
+                continue
+            seen.add(t.name)
+            moved = t / "polyMesh" / "points"
+            yield float(t.name), mesh, read_points(moved) if moved.is_file() else mesh.points
+
+
+def _camera_profile(case: Path) -> tuple[np.ndarray, np.ndarray]:
+    text = (case / "constant" / "cameraProperties").read_text()
+    body = text[text.index("profile"):]
+    rows = np.array(re.findall(r"\(\s*([-0-9.eE+]+)\s+([-0-9.eE+]+)\s*\)", body), dtype=float)
+    return rows[:, 0], rows[:, 1]
+
+
+# -- 1. straight capillary: camera against the standard ALE on the same mesh ----------------------
+
+STRAIGHT_END = 0.008
+STRAIGHT_DT = 2e-4
+
+
+def _straight_cases(root: Path) -> tuple[Path, Path, dict]:
+    # the parachute cell on the coarse mesh in a camera window of 12 um margins; the ALE run's
+    # capillary is exactly that window, so both start from the same mesh and the same cell
+    margins = {"size_um": 0.7, "upstream_margin_um": 12.0, "downstream_margin_um": 12.0}
+    camera = _scene("parachute", "camera", STRAIGHT_END, STRAIGHT_DT, STRAIGHT_END / 2,
+                    mesh=margins, capillary={"start_um": -40.0, "end_um": 80.0})
+    win = layout.window(camera)
+    ale = _scene("parachute", "ale", STRAIGHT_END, STRAIGHT_DT, STRAIGHT_END / 2, mesh=margins,
+                 capillary={"start_um": win.x_min / UM, "end_um": win.x_max / UM})
+    cases = root / "camera", root / "ale"
+    for scene, case in zip((camera, ale), cases):
+        make_case(scene, case, progress=lambda *_: None)
+    return cases[0], cases[1], camera
+
+
+def _plasma_volume_distortion(case: Path) -> float:
+    """Median over the plasma cells of |ln(V/V0)| at the last written time: how far the fluid mesh
+    as a whole has been squeezed or stretched from the initial one (the maximum is the cells at the
+    cell's rim, deformed by the parachute in both frames alike)."""
+    mesh = read_polymesh(case / "constant" / "polyMesh")
+    v0 = cell_volumes(mesh)
+    mesh.points = read_points(_times(case)[-1] / "polyMesh" / "points")
+    plasma = mesh.cell_zones["plasma"]
+    return float(np.median(np.abs(np.log(cell_volumes(mesh)[plasma] / v0[plasma]))))
+
+
+def test_camera_matches_the_standard_ale_in_a_straight_capillary(tmp_path):
+    build(progress=lambda *_: None)
+    camera, ale, scene = _straight_cases(tmp_path)
+    assert (camera / "constant" / "cameraProperties").is_file()
+    assert not (ale / "constant" / "cameraProperties").exists()
+    for case in (camera, ale):
+        assert cli(["run", str(case)]) == 0
+    c, a = _rows(camera), _rows(ale)
+    assert len(c) == len(a) == round(STRAIGHT_END / STRAIGHT_DT)
+    assert "camera_position_m" in c[0] and "camera_position_m" not in a[0]
+
+    # Same physics, two mesh motions: the cell's travel and shape agree. Measured at 8 ms (the cell
+    # moves 4.74 um, L/D 0.33 -> 0.50): travel 3.1e-4 and L/D 2.5e-4 relative, growing with the
+    # travel (1.7e-5 and 7e-7 at 2 ms) as the two meshes part; bound 1e-3, 20x inside the issue's 2 %
+    # (a wrong frame, e.g. a wall or outlet moving with the camera in the lab, changes the travel by
+    # the order of the camera velocity itself)
+    travel_c = c[-1]["centroid_x_m_0"] - c[0]["centroid_x_m_0"]
+    travel_a = a[-1]["centroid_x_m_0"] - a[0]["centroid_x_m_0"]
+    assert travel_a > 3 * UM
+    assert travel_c == pytest.approx(travel_a, rel=1e-3)
+    assert c[-1]["aspect_ratio_0"] == pytest.approx(a[-1]["aspect_ratio_0"], rel=1e-3)
+    assert c[-1]["aspect_ratio_0"] > c[0]["aspect_ratio_0"] + 0.05  # it did deform
+
+    # m_c follows the cell: the window's shift is m_c - m_c(0) (the definition, up to the volume
+    # dilation after the mesh moved: measured 1e-12 m) and tracks the centroid's travel; the gap
+    # between m_c and the centroid is the parachute forming (the membrane points' mean is not the
+    # volume centroid): measured 0.14 um over 5 ms, i.e. ~3 % of the travel; bound 10 %
+    mesh0 = read_polymesh(camera / "constant" / "polyMesh")
+    m_c0 = _membrane_mean_x(mesh0, mesh0.points, 1)
+    for row in c:
+        assert row["camera_shift_m"] == pytest.approx(row["camera_position_m"] - m_c0, abs=1e-3 * UM)
+    shift = c[-1]["camera_shift_m"] - c[0]["camera_shift_m"]
+    assert shift == pytest.approx(travel_c, rel=0.1)
+    # U_c is the membrane's mean velocity: 7 % above the cell's while the parachute forms (its
+    # front moves ahead), within 0.5 % measured over the second half; bound 2 %
+    late = c[len(c) // 2:]
+    assert all(abs(r["camera_velocity_m_s"] / r["velocity_x_m_s_0"] - 1) < 0.02 for r in late)
+
+    # The camera's fluid mesh is carried with the cell while the ALE's is squeezed ahead of it and
+    # stretched behind (its ends are fixed): median plasma-cell |ln(V/V0)| measured 0.093 (camera)
+    # against 0.21 (ALE) at 5 ms. Continued to 8.8 ms the ALE mesh folds (13 inverted plasma cells,
+    # non-orthogonality 176 deg) while the camera's runs on to 10 ms at 61 deg, skewness 0.76.
+    distortion_c, distortion_a = _plasma_volume_distortion(camera), _plasma_volume_distortion(ale)
+    assert distortion_a > 0.1
+    assert distortion_c < 0.6 * distortion_a
+    # and the ALE's flow rate drifts as its outlet faces move (a fixed profile on moving faces)
+    # while the camera's outlet condition holds it
+    q = [r["flow_rate_m3_s"] for r in c]
+    assert max(q) == pytest.approx(min(q), rel=1e-9)
+
+
+# -- 2. varying radius: the wall on R(x + m_c), Q held, volume kept ---------------------------------
+
+def _narrowing_scene(end_s: float, dt_s: float, write_s: float) -> dict:
+    # the smoke cell (radius 2 um) in a 3 um capillary narrowing to 2.7 um over a 20 um transition
+    # centred 8 um ahead of it: the whole camera window (-6.7 .. 6.7 um) is in the transition, so
+    # every wall point's radius changes as the window travels (R' up to 0.028)
+    return _scene("smoke", "camera", end_s, dt_s, write_s,
+                  capillary={"profile": "bottleneck", "radius_um": 3.0, "throat_radius_um": 2.7,
+                             "throat_start_um": 8.0, "throat_length_um": 40.0, "transition_um": 20.0,
+                             "start_um": -50.0, "end_um": 80.0})
+
+
+def test_camera_fits_a_narrowing_wall_and_holds_the_flow_rate(tmp_path):
+    build(progress=lambda *_: None)
+    scene = _narrowing_scene(0.004, 2e-4, 1e-3)
+    case = tmp_path / "narrowing"
+    make_case(scene, case, progress=lambda *_: None)
+    assert cli(["run", str(case)]) == 0
+    rows = _rows(case)
+    assert len(rows) == 20
+
+    profile = layout.capillary_profile(scene)
+    win = layout.window(scene)
+    table_x, table_r = _camera_profile(case)
+    shifts = {round(row["time_s"], 9): row["camera_shift_m"] for row in rows}
+    written = list(_written_meshes(case))
+    assert len(written) >= 4  # 1, 2, 3, 4 ms and the time of any remesh
+    moved = 0.0
+    outlet_r = []
+    for time_s, mesh, points in written:
+        wall, inlet, outlet = (_patch_points(mesh, name) for name in ("wall", "inlet", "outlet"))
+        x, r = points[wall, 0], np.hypot(points[wall, 1], points[wall, 2])
+        # on the tabulated wall exactly: written with 15 digits, so round-off is ~1e-21 m
+        np.testing.assert_allclose(r, np.interp(x, table_x, table_r), rtol=1e-12, atol=0)
+        # and on the scene's analytic R(x) to the table's linear interpolation, R'' h^2 / 8 with
+        # h = 0.1 um and |R''| < 2e3 /m here: < 3e-12 m
+        np.testing.assert_allclose(r, profile.radius(x), rtol=0, atol=1e-11)
+        # the ends are planes carried by the camera: the scene's window translated by the shift
+        shift = shifts[round(time_s, 9)]
+        np.testing.assert_allclose(points[inlet, 0], win.x_min + shift, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(points[outlet, 0], win.x_max + shift, rtol=0, atol=1e-15)
+        moved = max(moved, float(np.abs(r - profile.radius(x - shift)).max()))
+        outlet_r.append(np.hypot(points[outlet, 1], points[outlet, 2]).max())
+    # the wall did move: the window travelled ~5 um and the radii at the same camera-frame position
+    # changed by up to ~0.1 um
+    assert rows[-1]["camera_shift_m"] > 2 * UM
+    assert moved > 0.05 * UM
+
+    # Q held in the narrowing outlet: the outlet's faces get Poiseuille for Q in their current radius,
+    # so the wedge's flux is Q sin(a)/a at every step (its planar faces are chords of the arc: the
+    # same -0.13 % at 5 deg as every wedge quantity) to round-off, though the outlet radius shrank
+    q = layout.flow_rate(scene)
+    alpha = wedge_angle(written[0][1])
+    assert outlet_r[-1] < outlet_r[0] * 0.99  # > 1 %: a fixed profile would be > 2 % off in flux
+    for row in rows:
+        assert row["flow_rate_m3_s"] == pytest.approx(q * math.sin(alpha) / alpha, rel=1e-9)
+    # continuity: what leaves through the outlet enters through the inlet, to the pressure
+    # solver's convergence (the outer iterations stop at initial residuals < 1e-6)
+    phi = (_times(case)[-1] / "phi").read_text()
+
+    def patch_flux(name):
+        block = re.search(name + r"\s*\{[^}]*?value\s+(nonuniform\s+List<scalar>\s*\d+\s*\(([^)]*)\)|uniform\s+([-0-9.eE+]+))",
+                          phi, flags=re.S)
+        values = block.group(2) if block.group(2) is not None else block.group(3)
+        return float(np.sum(np.array(values.split(), dtype=float)))
+
+    inflow, outflow = -patch_flux("inlet"), patch_flux("outlet")
+    assert outflow > 0 and inflow == pytest.approx(outflow, rel=1e-5)
+
+    # volume: restored by the dilation each step (so volume_m3 is conserved by construction); what
+    # tells is that the restoring factor stays small while the cell enters the narrowing
+    v0 = rows[0]["volume_m3_0"]
+    assert all(row["volume_m3_0"] == pytest.approx(v0, rel=1e-9) for row in rows)
+    assert max(abs(row["volume_correction_0"]) for row in rows) < 1e-3
+
+
+# -- 3. restart: the camera state survives a stop and resume ----------------------------------------
+
+def test_camera_run_stopped_and_resumed_matches_an_uninterrupted_one(tmp_path):
+    build(progress=lambda *_: None)
+    # 6 steps, cut after 3 (the narrowing case's mesh reaches the quality limit after 8: a remesh is
+    # not what this test is about)
+    steps, dt = 6, 2e-4
+    whole = tmp_path / "whole"
+    make_case(_narrowing_scene(steps * dt, dt, 3 * dt), whole, progress=lambda *_: None)
+    run_program("rbcFoam", whole, env=built_env())
+
+    parts = tmp_path / "parts"
+    make_case(_narrowing_scene(steps * dt, dt, 3 * dt), parts, progress=lambda *_: None)
+    control = parts / "system" / "controlDict"
+    text = control.read_text()
+    control.write_text(re.sub(r"^endTime\s+[^;]+;", f"endTime {3 * dt};", text, flags=re.M))
+    run_program("rbcFoam", parts, env=built_env())
+    assert len(_rows(parts)) == 3
+    control.write_text(text)
+    run_program("rbcFoam", parts, env=built_env(), log_name="log.rbcFoam.1")
+
+    a, b = _rows(whole), _rows(parts)
+    assert [r["time_s"] for r in b] == pytest.approx([r["time_s"] for r in a], rel=1e-9)
+    assert len(b) == steps and b[-1]["camera_shift_m"] > 0.5 * UM
+    # The first half is the same run; after the restart the mesh, F, U and p come back from the
+    # written time (15 digits). Bounds as test_rbcfoam_resume's (measured there 5e-6 for position
+    # and 2e-6 for L/D on smoke, not the iteration tolerance); the camera's position and shift are
+    # positions too. A lost camera state (the mesh reset to the reference, or translated twice)
+    # would move the window by the whole shift: ~1e-1 relative.
+    bounds = {"camera_position_m": 2e-5, "camera_shift_m": 2e-5, "centroid_x_m_0": 2e-5,
+              "aspect_ratio_0": 1e-5}
+    for key, bound in bounds.items():
+        assert [r[key] for r in b] == pytest.approx([r[key] for r in a], rel=bound), key
+    end_a = read_points(_times(whole)[-1] / "polyMesh" / "points")
+    end_b = read_points(_times(parts)[-1] / "polyMesh" / "points")
+    # the final meshes: measured 3.3e-10 m apart at most (5e-4 of a 0.6 um cell), the same
+    # unreproduced-state size as the positions above; a camera state lost or doubled would be
+    # ~1 um off
+    assert np.abs(end_a - end_b).max() < 1e-3 * UM
