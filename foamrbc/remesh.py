@@ -7,8 +7,9 @@ the two), plus each cell's target volume, ``constant/redCellVolumes0``, which do
 remesh:
 
 1. reads each membrane's current outer and inner surface (ordered meridian polylines, axis to axis)
-   and meshes the capillary afresh around them with the same band of ``membrane_layers`` quads:
-   every point of the membrane band, surfaces and interior layers, is kept exactly (unless the
+   and meshes the capillary afresh around them (in the camera frame, the window where the camera is
+   now: the new mesh is the camera's new reference mesh, whose translation starts from zero) with
+   the same band of ``membrane_layers`` quads: every point of the membrane band, surfaces and interior layers, is kept exactly (unless the
    mesher needs the evenly resampled fallback below), so the membrane cells are unchanged;
 2. maps the reference positions of membrane points (the same point; after resampling the nearest
    old point, shifted by the same displacement), and U, p as the initial guess of the next step
@@ -34,7 +35,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 from . import layout
-from .case import write_templates
+from .case import is_camera, write_templates
 from .errors import FoamrbcError
 from .foam.fields import read_internal_field, write_vector_list
 from .mesh.measure import PolyMesh, faces_between, read_points, read_polymesh, zone_points
@@ -186,6 +187,10 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
     contours = [membrane_surfaces(old, points, k) for k in range(n_red)]
 
     win = layout.window(scene)
+    if is_camera(scene):
+        # the camera window is where the camera is now: the scene's window carried by the
+        # translation, i.e. between the current inlet and outlet planes (they stay planar)
+        win = layout.Window(float(points[:, 0].min()), float(points[:, 0].max()))
     mesh_cfg = scene["mesh"]
 
     def mesh_around(surfaces):

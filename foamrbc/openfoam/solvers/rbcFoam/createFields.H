@@ -22,9 +22,12 @@ surfaceScalarField phi
 );
 
 membraneSolid solid(mesh);
-membraneMeshMotion motion(mesh, solid);
+// Standard ALE, or the camera frame when constant/cameraProperties says so
+autoPtr<membraneMeshMotion> motionPtr(cameraMeshMotion::New(mesh, solid));
+membraneMeshMotion& motion = motionPtr();
 membraneCellVolumes membraneVolumes(mesh, solid, membraneSolid::initialPoints(mesh));
-redCellMeasures measures(mesh, solid);
+const cameraMeshMotion* camera = dynamic_cast<const cameraMeshMotion*>(&motion);
+redCellMeasures measures(mesh, solid, camera != nullptr);
 
 // Viscosity per zone: plasma, cytosol_k, membrane_k (transportProperties)
 IOdictionary transportProperties

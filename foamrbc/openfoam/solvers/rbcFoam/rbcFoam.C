@@ -25,6 +25,7 @@ Description
 #include "membraneSolid.H"
 #include "membraneMeshMotion.H"
 #include "membraneCellVolumes.H"
+#include "cameraMeshMotion.H"
 #include "redCellMeasures.H"
 #include "reconstructFlux.H"
 #include "elasticForceFlux.H"
@@ -285,6 +286,7 @@ int main(int argc, char *argv[])
         info.flowRate =
             outletPatch >= 0 ? measures.revolution()*gSum(phi.boundaryField()[outletPatch]) : 0;
         info.wallTime = runTime.elapsedClockTime();
+        if (camera) camera->record(info, points0, runTime.deltaTValue());
         measures.write(U, p, phi, info);
 
         Info<< "    outer iterations " << outer << ", velocity change "

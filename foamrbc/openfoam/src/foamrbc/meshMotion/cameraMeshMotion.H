@@ -1,0 +1,126 @@
+/*---------------------------------------------------------------------------*\
+Class
+    Foam::cameraMeshMotion
+
+Description
+    The seed's camera: a mesh of a window of the capillary around the cells
+    that travels with them and fits the local wall.
+
+    The camera position is the mean axial coordinate of the membrane points
+    (all points of the membrane cells, over all red cells),
+        m_c = < x_p >_membrane,
+    so m_c(t) - m_c(0) is the mean axial displacement of the membrane (the
+    seed's formula) and the camera velocity is U_c = dm_c/dt (a difference
+    over each step). The mesh is the reference mesh (constant/polyMesh)
+    translated axially by
+        s = m_c(current membrane) - m_c(reference membrane)
+    plus a bearing xi, a total displacement from the reference mesh (not
+    incremental: no drift):
+      - membrane points: xi = material displacement - s e_x (their positions
+        are the material's, exactly);
+      - wall points: xi.n fits the wall to the local capillary radius (the
+        reference wall taken to R(x0 + s) at the same camera-frame x0) and
+        the points slide along the wall with the smoothed axial bearing, as
+        in the standard ALE, x = x0 + s + xi_x, r = R(x) from the tabulated
+        profile of constant/cameraProperties (exactly, to round-off, on its
+        piecewise-linear interpolation). Keeping x0 + s instead shears the
+        thin rim-wall gap as the parachute's rim falls behind the mean: on
+        the coarse parachute the skewness rose 0.76 -> 3.0 in 4.6 ms;
+        corner points (wall and ends) stay at x0 + s;
+      - inlet/outlet points slide radially (xi.n = 0) and axis points along
+        the axis.
+    The fluid points in between follow by a Laplacian of xi with the same
+    diffusivity as the standard ALE (1/d^2 from the membrane). The rigid
+    translation never goes through this variable-diffusivity solve. Like the
+    standard ALE's, the operator is assembled on the current mesh; assembled
+    on the reference mesh instead (which makes the mesh a function of the
+    membrane alone) the cytosol's non-orthogonality rose faster: 45.7 -> 63.1
+    deg against 58.3 in 5 ms of the coarse parachute. Camera and standard
+    ALE then give the same cytosol mesh (58.31 deg) on that run.
+
+    The fluid velocity stays the lab-frame velocity: rbcFoam is quasi-steady
+    Stokes (no ddt, no convection), so the mesh velocity enters nowhere; the
+    wall is at rest (no-slip u = 0) although its points slide in the camera
+    frame, and the outlet carries Poiseuille flow for the flow rate Q in its
+    current radius (capillaryPoiseuilleVelocity).
+
+    The state of the camera is geometric (the membrane and reference points,
+    and the mesh written with each time): nothing else to store for a
+    restart, and a remesh around the current membrane makes the new
+    reference mesh, whose translation then starts from zero.
+
+    constant/cameraProperties:
+        frame       camera;         // or ale: the standard ALE mesh motion
+        windowStart -3.2e-05;       // [m] lab x of the scene's initial inlet
+        profile     ((x R) ...);    // [m] capillary radius R(x), x increasing
+\*---------------------------------------------------------------------------*/
+
+#ifndef foamrbc_cameraMeshMotion_H
+#define foamrbc_cameraMeshMotion_H
+
+#include "membraneMeshMotion.H"
+#include "redCellMeasures.H"
+#include "vector2DField.H"
+
+namespace Foam
+{
+
+class cameraMeshMotion
+:
+    public membraneMeshMotion
+{
+    //- The capillary profile R(x) [m], x increasing
+    scalarField profileX_, profileR_;
+
+    //- Lab x of the scene's initial window inlet [m]
+    scalar windowStart_;
+
+    //- Camera position of the reference mesh
+    scalar referencePosition_;
+
+    //- The bearing xi (cell values), from the reference mesh
+    volVectorField bearing_;
+
+    //- Wall patches (fixed-value bearing) and end patches (slip)
+    labelList wallPatches_;
+
+public:
+
+    //- The mesh motion of a case: cameraMeshMotion when
+    //  constant/cameraProperties says frame camera, else the standard ALE
+    static autoPtr<membraneMeshMotion> New(fvMesh& mesh, const membraneSolid& solid);
+
+    cameraMeshMotion
+    (
+        fvMesh& mesh,
+        const membraneSolid& solid,
+        const dictionary& cameraDict
+    );
+
+    virtual ~cameraMeshMotion() = default;
+
+    //- Capillary radius at lab x (linear in the table, constant beyond it)
+    scalar capillaryRadius(scalar x) const;
+
+    //- Camera position m_c of the given points: mean x of the membrane points
+    scalar position(const pointField& points) const;
+
+    //- Axial translation of the window from the scene's initial one, for
+    //  the given mesh points (inlet x - windowStart)
+    scalar windowShift(const pointField& points) const;
+
+    //- Axial extent of the capillary profile [m]
+    scalar profileStart() const { return profileX_.first(); }
+    scalar profileEnd() const { return profileX_.last(); }
+
+    //- Fill the camera entries of a step's record: m_c, U_c over the step
+    //  from pointsStart, and the window shift, for the current mesh
+    void record(stepInfo& info, const pointField& pointsStart, scalar dt) const;
+
+    //- New mesh points for the given membrane positions
+    virtual tmp<pointField> newPoints(const pointField& membranePositions);
+};
+
+} // End namespace Foam
+
+#endif
