@@ -153,6 +153,12 @@ def make_case(scene: dict, case_dir: Path | str, *, force: bool = False, progres
     case_dir.mkdir(parents=True, exist_ok=True)
     started = time.time()
     summary: dict = {"scene": scene["scene"], "case": str(case_dir)}
+    species_text = None
+    if scene["physics"]["species"]:
+        from .species_case import mechanism_for, species_properties
+
+        # refuse an inconsistent oxygen section before meshing
+        species_text = species_properties(scene, mechanism_for(scene).beta_molm3_per_Pa)
     (case_dir / "scene.yaml").write_text(dump_scene(scene))
     if not needs_mesh(scene):
         summary["mesh"] = None
@@ -179,6 +185,10 @@ def make_case(scene: dict, case_dir: Path | str, *, force: bool = False, progres
     t_write = time.time()
 
     values = write_templates(scene, case_dir)
+    if species_text is not None:
+        from .species_case import write_species_files
+
+        summary["species_files"] = [str(p.relative_to(case_dir)) for p in write_species_files(scene, case_dir)]
     summary.update(
         application=values["application"],
         window_um=[win.x_min * 1e6, win.x_max * 1e6],

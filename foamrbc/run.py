@@ -165,6 +165,10 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
         if outcome.state != "remesh":
             break
         latest = max(_time_dirs(case), key=lambda p: float(p.name))
+        if scene["physics"]["species"]:
+            raise MissingPhysicsError(
+                f"rbcFoam stopped at t = {latest.name} s for a remesh ({outcome.reason}), but remeshing does not "
+                "map the species (O2, hemoglobin) yet; everything computed so far is kept")
         if last_remesh is not None and float(latest.name) <= last_remesh:
             raise FoamrbcError(
                 f"rbcFoam asked for a remesh at t = {latest.name} s again, right after remeshing there "
@@ -204,10 +208,10 @@ def run_case(case: Path, restart: bool = False) -> None:
               f"on-rate factor {summary['on_rate_factor']:.5f}; report {summary['report']}")
         return
 
-    if scene["physics"]["species"]:
+    if scene["physics"]["species"] and application(scene) != "rbcFoam":
         raise MissingPhysicsError(
-            f"scene '{scene['scene']}' transports oxygen (physics.species), which this version of foamrbc "
-            "does not have yet; its mesh is ready (checkMesh, foamrbcMeshQuality can inspect it)"
+            f"scene '{scene['scene']}' transports oxygen (physics.species) without red cells; species are "
+            "solved by rbcFoam only (cells.count >= 1)"
         )
     if application(scene) == "rbcFoam":
         _run_cells(case, scene, marker)

@@ -58,8 +58,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "frame": Key("camera", str, "camera: the mesh travels with the cells; ale: the seed's standard ALE "
                      "on the full-length capillary", choices=("camera", "ale")),
         "species": Key(False, bool, "transport O2 and hemoglobin (oxygen scenes)"),
-        "chemistry": Key("kinetic", str, "hemoglobin chemistry: full kinetics or local equilibrium",
-                         choices=("kinetic", "equilibrium")),
+        "chemistry": Key("kinetic", str, "hemoglobin chemistry: full kinetics, local equilibrium, or none "
+                         "(dissolved O2 only, no hemoglobin: verification)",
+                         choices=("kinetic", "equilibrium", "none")),
         "inertia": Key(False, bool, "keep the convective term (Re ~ 0.005: off by default)"),
     },
     "capillary": {

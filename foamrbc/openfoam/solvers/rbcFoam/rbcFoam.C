@@ -25,6 +25,7 @@ Description
 #include "membraneSolid.H"
 #include "membraneMeshMotion.H"
 #include "redCellMeasures.H"
+#include "redCellSpecies.H"
 #include "reconstructFlux.H"
 #include "elasticForceFlux.H"
 #include "polyMeshTools.H"
@@ -84,6 +85,7 @@ int main(int argc, char *argv[])
     #include "createMesh.H"
     #include "readControls.H"
     #include "createFields.H"
+    #include "createSpecies.H"
 
     stepInfo info;
     const bool debugOuter = rbcDict.getOrDefault<bool>("debugOuter", false);
@@ -270,6 +272,8 @@ int main(int argc, char *argv[])
                 mesh, mesh.points(), mesh.faceCentres(), mesh.faceAreas(), mesh.cellCentres()
             )
         );
+        #include "speciesEqn.H"
+
         info.deltaT = runTime.deltaTValue();
         info.outerIterations = outer;
         info.maxNonOrthogonality =

@@ -24,41 +24,57 @@ Foam::redCellMeasures::redCellMeasures
         }
     }
 
-    const fileName dir(mesh.time().globalPath()/"postProcessing"/"rbcFoam");
-    mkDir(dir);
-    const fileName file(dir/"steps.csv");
+    // Keep the lines up to the restart time, drop the rest (the file is
+    // rewritten at the first write, once every column is known)
+    const fileName file(mesh.time().globalPath()/"postProcessing"/"rbcFoam"/"steps.csv");
     const scalar tNow = mesh.time().value();
-
-    // Keep the lines up to the restart time, drop the rest
-    DynamicList<string> kept;
-    string header;
     if (isFile(file))
     {
         IFstream is(file);
-        string line;
+        string line, header;
         is.getLine(header);
         while (is.good() && is.getLine(line))
         {
             if (line.empty()) continue;
             const scalar t = readScalar(line.substr(0, line.find(',')));
-            if (t <= tNow*(1 + 1e-12) + VSMALL) kept.append(line);
+            if (t <= tNow*(1 + 1e-12) + VSMALL) kept_.append(line);
         }
     }
-    out_.reset(new OFstream(file));
+}
+
+
+void Foam::redCellMeasures::addColumns(const wordList& names)
+{
+    if (out_.valid())
+    {
+        FatalErrorInFunction
+            << "columns " << names << " added after steps.csv was opened" << exit(FatalError);
+    }
+    extraColumns_.append(names);
+}
+
+
+void Foam::redCellMeasures::open()
+{
+    const fileName dir(mesh_.time().globalPath()/"postProcessing"/"rbcFoam");
+    mkDir(dir);
+    out_.reset(new OFstream(dir/"steps.csv"));
     out_().precision(12);
     OFstream& os = out_();
     os  << "time_s,dt_s,p_inlet_Pa,p_outlet_Pa,flow_rate_m3_s,resistance_Pa_s_m3,"
         << "max_non_orthogonality_deg,max_skewness,outer_iterations,"
         << "velocity_change,pressure_residual,momentum_residual,wall_time_s";
-    for (label k = 0; k < solid.nRedCells(); ++k)
+    for (label k = 0; k < solid_.nRedCells(); ++k)
     {
         const word s("_" + Foam::name(k));
         os  << ",centroid_x_m" << s << ",velocity_x_m_s" << s << ",length_m" << s
             << ",diameter_m" << s << ",aspect_ratio" << s << ",volume_m3" << s
             << ",area_m2" << s << ",volume_correction" << s;
     }
+    for (const word& name : extraColumns_) os << ',' << name;
     os  << nl;
-    for (const string& line : kept) os << line.c_str() << nl;
+    for (const string& line : kept_) os << line.c_str() << nl;
+    kept_.clear();
     os.flush();
 }
 
@@ -111,6 +127,7 @@ void Foam::redCellMeasures::write
     const scalar pOut = patchMean(p, outletPatch_);
     const scalar Q = info.flowRate;
 
+    if (!out_.valid()) open();
     OFstream& os = out_();
     os  << mesh_.time().value() << ',' << info.deltaT << ',' << pIn << ','
         << pOut << ',' << Q << ',' << (mag(Q) > VSMALL ? (pIn - pOut)/Q : 0)
@@ -148,6 +165,10 @@ void Foam::redCellMeasures::write
             << ',' << L/max(D, VSMALL) << ',' << revolution_*vol << ','
             << revolution_*area << ','
             << (k < info.volumeCorrection.size() ? info.volumeCorrection[k] : 0);
+    }
+    forAll(extraColumns_, i)
+    {
+        os  << ',' << (i < info.extraColumns.size() ? info.extraColumns[i] : scalar(0));
     }
     os  << nl;
     os.flush();

@@ -35,6 +35,8 @@ struct stepInfo
     scalar wallTime = 0;
     //- Relative volume restored per red cell this step (s^3 - 1)
     scalarList volumeCorrection;
+    //- Values of the columns added by redCellMeasures::addColumns
+    scalarList extraColumns;
 };
 
 class redCellMeasures
@@ -44,12 +46,22 @@ class redCellMeasures
     scalar revolution_;
     label inletPatch_, outletPatch_;
     autoPtr<OFstream> out_;
+    //- Lines kept from an earlier run (up to the restart time)
+    DynamicList<string> kept_;
+    //- Columns appended after the built-in ones (e.g. species)
+    wordList extraColumns_;
+
+    //- Open the file, write the header and the kept lines (at the first write)
+    void open();
 
     scalar patchMean(const volScalarField& p, label patchi) const;
 
 public:
 
     redCellMeasures(const fvMesh& mesh, const membraneSolid& solid);
+
+    //- Append columns (their values: stepInfo::extraColumns); before the first write
+    void addColumns(const wordList& names);
 
     //- Full revolution over wedge angle
     scalar revolution() const { return revolution_; }

@@ -1,0 +1,710 @@
+#include "redCellSpecies.H"
+#include "hemoglobinKinetics.H"
+#include "ODESolver.H"
+#include "fvm.H"
+#include "fvc.H"
+#include "fvMatrices.H"
+#include "polyPatch.H"
+
+// * * * * * * * * * * * * * * * Local helpers * * * * * * * * * * * * * * * //
+
+namespace
+{
+
+using namespace Foam;
+
+//- zeroGradient on every patch but the constraint ones (wedge, empty, ...)
+wordList speciesPatchTypes(const fvMesh& mesh)
+{
+    wordList types(mesh.boundary().size(), "zeroGradient");
+    forAll(mesh.boundaryMesh(), patchi)
+    {
+        const polyPatch& pp = mesh.boundaryMesh()[patchi];
+        if (polyPatch::constraintType(pp.type()))
+        {
+            types[patchi] = pp.type();
+        }
+    }
+    return types;
+}
+
+bool fieldPresent(const fvMesh& mesh, const word& name)
+{
+    IOobject io(name, mesh.time().timeName(), mesh, IOobject::MUST_READ);
+    return io.typeHeaderOk<volScalarField>(true);
+}
+
+IOobject fieldIO(const fvMesh& mesh, const word& name, const bool read)
+{
+    return IOobject
+    (
+        name, mesh.time().timeName(), mesh,
+        read ? IOobject::READ_IF_PRESENT : IOobject::NO_READ,
+        IOobject::AUTO_WRITE
+    );
+}
+
+scalar positive(const dictionary& dict, const word& key)
+{
+    const scalar v = dict.get<scalar>(key);
+    if (!(v > 0) || !std::isfinite(v))
+    {
+        FatalIOErrorInFunction(dict)
+            << "speciesProperties: " << dict.dictName() << '.' << key << " = " << v
+            << " must be > 0" << exit(FatalIOError);
+    }
+    return v;
+}
+
+} // End anonymous namespace
+
+
+// * * * * * * * * * * * * * * * * Constructors  * * * * * * * * * * * * * * //
+
+Foam::redCellSpecies::redCellSpecies
+(
+    const fvMesh& mesh,
+    const membraneSolid& solid
+)
+:
+    mesh_(mesh),
+    solid_(solid),
+    dict_
+    (
+        IOobject
+        (
+            "speciesProperties", mesh.time().constant(), mesh,
+            IOobject::MUST_READ, IOobject::NO_WRITE
+        )
+    ),
+    revolution_(1),
+    chemistry_(chemistryType::kinetic),
+    Dplasma_(positive(dict_.subDict("diffusivity"), "plasma")),
+    Dmembrane_(positive(dict_.subDict("diffusivity"), "membrane")),
+    Dcytosol_(positive(dict_.subDict("diffusivity"), "cytosol")),
+    Dhemoglobin_(positive(dict_.subDict("diffusivity"), "hemoglobin")),
+    wallPatch_(-1),
+    wallO2_(0),
+    wallTransfer_(0),
+    permeableStart_(0),
+    permeableEnd_(0),
+    linearSolver_(dict_.subDict("linearSolver")),
+    beta_(0),
+    a_
+    (
+        fieldIO(mesh, "a", true), mesh,
+        dimensionedScalar("a", dimMoles/dimVolume, 0), speciesPatchTypes(mesh)
+    ),
+    SO2_
+    (
+        fieldIO(mesh, "SO2", false), mesh, dimensionedScalar("SO2", dimless, 0), "zeroGradient"
+    ),
+    PO2_
+    (
+        fieldIO(mesh, "PO2", false), mesh, dimensionedScalar("PO2", dimPressure, 0), "zeroGradient"
+    ),
+    lastPoints_(mesh.points()),
+    lastV_(mesh.V().field()),
+    balance_
+    (
+        IOobject
+        (
+            "speciesBalance", mesh.time().timeName(), "uniform", mesh,
+            IOobject::READ_IF_PRESENT, IOobject::AUTO_WRITE
+        )
+    ),
+    content_(0), wallInflowRate_(0), outflowRate_(0), stepResidual_(0), totalResidual_(0),
+    nOdeCalls_(0)
+{
+    // Wedge: full revolution over wedge angle, as redCellMeasures
+    for (const point& p : mesh.points())
+    {
+        if (mag(p.z()) > SMALL*mag(p))
+        {
+            revolution_ = constant::mathematical::pi/Foam::atan2(mag(p.z()), p.y());
+            break;
+        }
+    }
+
+    const word chem(dict_.get<word>("chemistry"));
+    if (chem == "kinetic") chemistry_ = chemistryType::kinetic;
+    else if (chem == "equilibrium") chemistry_ = chemistryType::equilibrium;
+    else if (chem == "none") chemistry_ = chemistryType::none;
+    else
+    {
+        FatalIOErrorInFunction(dict_)
+            << "speciesProperties: chemistry " << chem << ": allowed are kinetic, "
+            << "equilibrium, none (dissolved O2 only)" << exit(FatalIOError);
+    }
+
+    const dictionary& wall = dict_.subDict("wall");
+    const word wallName(wall.get<word>("patch"));
+    wallPatch_ = mesh.boundaryMesh().findPatchID(wallName);
+    if (wallPatch_ < 0)
+    {
+        FatalIOErrorInFunction(wall)
+            << "speciesProperties: wall.patch " << wallName << " is not a patch of the mesh; "
+            << "patches: " << mesh.boundaryMesh().names() << exit(FatalIOError);
+    }
+    wallTransfer_ = positive(wall, "barrierDiffusivity")/positive(wall, "barrierThickness");
+    permeableStart_ = wall.get<scalar>("permeableStart");
+    permeableEnd_ = wall.get<scalar>("permeableEnd");
+
+    // The mechanism: its solubility is the one of every zone (hemoglobin.yaml)
+    IOdictionary kineticsDict
+    (
+        IOobject
+        (
+            "hemoglobinKinetics", mesh.time().constant(), mesh,
+            IOobject::MUST_READ, IOobject::NO_WRITE, false
+        )
+    );
+    kinetics_.reset(new hemoglobinKinetics(kineticsDict, false));
+    beta_ = kinetics_->o2Solubility();
+    wallO2_ = beta_*wall.get<scalar>("alveolarPO2");
+    if (chemistry_ == chemistryType::kinetic)
+    {
+        const dictionary& odeDict = dict_.subDict("ODESolver");
+        const word solverName(odeDict.get<word>("solver"));
+        if (!ODESolver::dictionaryConstructorTablePtr_->found(solverName))
+        {
+            FatalIOErrorInFunction(odeDict)
+                << "unknown ODE solver " << solverName << "; valid solvers: "
+                << ODESolver::dictionaryConstructorTablePtr_->sortedToc()
+                << exit(FatalIOError);
+        }
+        ode_ = ODESolver::New(*kinetics_, odeDict);
+    }
+
+    const bool aRead = a_.headerOk();
+    bool hbRead = true;
+    if (chemistry_ != chemistryType::none)
+    {
+        const wordList& names = kinetics_->species();
+        forAll(names, s)
+        {
+            if (s == kinetics_->o2Index()) continue;
+            hbRead = hbRead && fieldPresent(mesh, names[s]);
+        }
+        forAll(names, s)
+        {
+            if (s == kinetics_->o2Index()) continue;
+            hb_.append
+            (
+                new volScalarField
+                (
+                    fieldIO(mesh, names[s], hbRead), mesh,
+                    dimensionedScalar(names[s], dimMoles/dimVolume, 0), speciesPatchTypes(mesh)
+                )
+            );
+            hbIndex_.append(s);
+        }
+        // O2 per molecule: total O2 of a unit state of species s
+        hbBound_.setSize(hbIndex_.size());
+        forAll(hbIndex_, i)
+        {
+            scalarField unit(kinetics_->nEqns(), Zero);
+            unit[hbIndex_[i]] = 1;
+            hbBound_[i] = kinetics_->totalO2(unit);
+        }
+    }
+
+    classifyCells();
+    dtTry_.setSize(cytosolCells_.size(), 0);
+    membraneFlux_.setSize(solid.nRedCells(), 0);
+    cellSO2_.setSize(solid.nRedCells(), 0);
+    cellPO2_.setSize(solid.nRedCells(), 0);
+
+    initialise(aRead, hbRead);
+    mesh.setFluxRequired(a_.name());
+
+    content_ = o2Content(mesh.V().field());
+    if (!balance_.found("initialContent"))
+    {
+        balance_.set("initialContent", content_);
+        balance_.set("wallInflow", scalar(0));
+        balance_.set("outflow", scalar(0));
+    }
+    updateObservables();
+
+    Info<< "Species: dissolved O2 (D plasma " << Dplasma_ << ", membrane " << Dmembrane_
+        << ", cytosol " << Dcytosol_ << " m^2/s)";
+    if (chemistry_ != chemistryType::none)
+    {
+        Info<< ", " << hb_.size() << " hemoglobin species (D " << Dhemoglobin_
+            << " m^2/s), chemistry " << chem;
+    }
+    Info<< "; " << cytosolCells_.size() << " cytosol cells; wall "
+        << wallName << " permeable for " << permeableStart_ << " <= x <= " << permeableEnd_
+        << " m (lab), h = " << wallTransfer_ << " m/s, beta P_A = " << wallO2_
+        << " mol/m^3; O2 content " << content_ << " mol" << nl << endl;
+}
+
+
+Foam::autoPtr<Foam::redCellSpecies> Foam::redCellSpecies::New
+(
+    const fvMesh& mesh,
+    const membraneSolid& solid
+)
+{
+    IOobject io
+    (
+        "speciesProperties", mesh.time().constant(), mesh,
+        IOobject::MUST_READ, IOobject::NO_WRITE, false
+    );
+    if (!io.typeHeaderOk<IOdictionary>(true))
+    {
+        return nullptr;
+    }
+    if (!IOdictionary(io).getOrDefault<bool>("active", true))
+    {
+        return nullptr;
+    }
+    return autoPtr<redCellSpecies>(new redCellSpecies(mesh, solid));
+}
+
+
+Foam::redCellSpecies::~redCellSpecies()
+{}
+
+
+// * * * * * * * * * * * * * Private Member Functions  * * * * * * * * * * * //
+
+void Foam::redCellSpecies::classifyCells()
+{
+    zoneKind_.setSize(mesh_.nCells(), 0);
+    cytosolOf_.setSize(mesh_.nCells(), -1);
+    DynamicList<label> cyto;
+    for (label k = 0; k < solid_.nRedCells(); ++k)
+    {
+        for (const label c : solid_.membraneCells(k)) zoneKind_[c] = 1;
+        for (const label c : solid_.cytosolCells(k))
+        {
+            zoneKind_[c] = 2;
+            cytosolOf_[c] = k;
+            cyto.append(c);
+        }
+    }
+    cytosolCells_.transfer(cyto);
+}
+
+
+void Foam::redCellSpecies::initialise(const bool aRead, const bool hbRead)
+{
+    const dictionary& init = dict_.subDict("initialState");
+    const scalar p0 = init.get<scalar>("PO2");
+    const scalar pHb = init.getOrDefault<scalar>("hemoglobinPO2", p0);
+    if (!aRead)
+    {
+        a_.primitiveFieldRef() = beta_*p0;
+        a_.correctBoundaryConditions();
+    }
+    if (chemistry_ != chemistryType::none && !hbRead)
+    {
+        const scalar tetramer = positive(dict_, "tetramer");
+        const scalarField ceq(kinetics_->equilibrium(pHb, tetramer));
+        forAll(hb_, i)
+        {
+            volScalarField& h = hb_[i];
+            h.primitiveFieldRef() = 0;
+            for (const label c : cytosolCells_) h[c] = ceq[hbIndex_[i]];
+            h.correctBoundaryConditions();
+        }
+        Info<< "Species: initial state PO2 " << p0 << " Pa, hemoglobin at equilibrium with "
+            << pHb << " Pa (SO2 " << kinetics_->saturation(ceq) << ")" << endl;
+    }
+}
+
+
+Foam::scalar Foam::redCellSpecies::o2Content(const scalarField& V) const
+{
+    scalar sum = 0;
+    forAll(V, c) sum += a_[c]*V[c];
+    forAll(hb_, i)
+    {
+        const volScalarField& h = hb_[i];
+        for (const label c : cytosolCells_) sum += hbBound_[i]*h[c]*V[c];
+    }
+    return revolution_*sum;
+}
+
+
+Foam::tmp<Foam::surfaceScalarField> Foam::redCellSpecies::o2Diffusivity() const
+{
+    scalarField D(mesh_.nCells(), Dplasma_);
+    forAll(D, c)
+    {
+        if (zoneKind_[c] == 1) D[c] = Dmembrane_;
+        else if (zoneKind_[c] == 2) D[c] = Dcytosol_;
+    }
+    tmp<surfaceScalarField> tDf
+    (
+        new surfaceScalarField
+        (
+            IOobject("Do2", mesh_.time().timeName(), mesh_),
+            mesh_, dimensionedScalar("D", dimViscosity, 0)
+        )
+    );
+    surfaceScalarField& Df = tDf.ref();
+    const labelUList& own = mesh_.owner();
+    const labelUList& nei = mesh_.neighbour();
+    const scalarField& w = mesh_.weights().primitiveField();
+    // w is the owner's weight (proportional to the neighbour's distance to
+    // the face): the series resistance d_P/D_P + d_N/D_N over d_P + d_N is
+    // (1 - w)/D_P + w/D_N
+    forAll(nei, f)
+    {
+        Df[f] = 1/((1 - w[f])/D[own[f]] + w[f]/D[nei[f]]);
+    }
+    forAll(Df.boundaryField(), patchi)
+    {
+        const labelUList& fc = mesh_.boundary()[patchi].faceCells();
+        scalarField& pD = Df.boundaryFieldRef()[patchi];
+        forAll(pD, i) pD[i] = D[fc[i]];
+    }
+    return tDf;
+}
+
+
+Foam::tmp<Foam::surfaceScalarField> Foam::redCellSpecies::hemoglobinDiffusivity() const
+{
+    tmp<surfaceScalarField> tDf
+    (
+        new surfaceScalarField
+        (
+            IOobject("DHb", mesh_.time().timeName(), mesh_),
+            mesh_, dimensionedScalar("D", dimViscosity, 0)
+        )
+    );
+    surfaceScalarField& Df = tDf.ref();
+    const labelUList& own = mesh_.owner();
+    const labelUList& nei = mesh_.neighbour();
+    forAll(nei, f)
+    {
+        const label k = cytosolOf_[own[f]];
+        if (k >= 0 && cytosolOf_[nei[f]] == k) Df[f] = Dhemoglobin_;
+    }
+    return tDf;
+}
+
+
+Foam::tmp<Foam::surfaceScalarField> Foam::redCellSpecies::hemoglobinFlux
+(
+    const surfaceScalarField& phi
+) const
+{
+    tmp<surfaceScalarField> tf
+    (
+        new surfaceScalarField
+        (
+            IOobject("phiHb", mesh_.time().timeName(), mesh_),
+            mesh_, dimensionedScalar("phi", phi.dimensions(), 0)
+        )
+    );
+    surfaceScalarField& f = tf.ref();
+    const labelUList& own = mesh_.owner();
+    const labelUList& nei = mesh_.neighbour();
+    forAll(nei, i)
+    {
+        const label k = cytosolOf_[own[i]];
+        if (k >= 0 && cytosolOf_[nei[i]] == k) f[i] = phi[i];
+    }
+    return tf;
+}
+
+
+void Foam::redCellSpecies::equilibrate(scalarField& c) const
+{
+    const hemoglobinKinetics& kin = kinetics_();
+    const label o2 = kin.o2Index();
+    const scalar total = kin.totalO2(c);
+    const scalar tetramer = kin.totalTetramer(c);
+    if (!(tetramer > 0)) return;
+
+    // g(p) = total O2 of the equilibrium state at PO2 p minus the cell's:
+    // increasing in p, g(0) <= 0 <= g(total/beta). Newton from the cell's
+    // own PO2, kept inside the bracket by bisection.
+    auto g = [&](const scalar p)
+    {
+        return kin.totalO2(kin.equilibrium(p, tetramer)()) - total;
+    };
+    scalar lo = 0, hi = total/beta_;
+    scalar p = min(max(kin.pO2(c), lo), hi);
+    const scalar tol = 1e-14*total;
+    for (label it = 0; it < 200; ++it)
+    {
+        const scalar gp = g(p);
+        if (mag(gp) <= tol) break;
+        if (gp > 0) hi = p; else lo = p;
+        const scalar dp = max(1e-7*p, 1e-9);
+        const scalar slope = (g(p + dp) - gp)/dp;
+        scalar next = (slope > 0) ? p - gp/slope : 0.5*(lo + hi);
+        if (!(next > lo && next < hi)) next = 0.5*(lo + hi);
+        if (hi - lo <= 1e-15*hi) { p = next; break; }
+        p = next;
+    }
+    c = kin.equilibrium(p, tetramer);
+    // Put the root's residual into the free O2, so that total O2 is
+    // conserved to round-off
+    c[o2] += total - kin.totalO2(c);
+}
+
+
+void Foam::redCellSpecies::react(const scalar dt)
+{
+    if (chemistry_ == chemistryType::none) return;
+    const hemoglobinKinetics& kin = kinetics_();
+    const label o2 = kin.o2Index();
+    scalarField c(kin.nEqns());
+    nOdeCalls_ = 0;
+    forAll(cytosolCells_, j)
+    {
+        const label cell = cytosolCells_[j];
+        c[o2] = a_[cell];
+        forAll(hb_, i) c[hbIndex_[i]] = hb_[i][cell];
+        if (chemistry_ == chemistryType::kinetic)
+        {
+            kin.solve(c, dt, ode_(), dtTry_[j]);
+            ++nOdeCalls_;
+        }
+        else
+        {
+            equilibrate(c);
+        }
+        a_[cell] = c[o2];
+        forAll(hb_, i) hb_[i][cell] = c[hbIndex_[i]];
+    }
+    a_.correctBoundaryConditions();
+    forAll(hb_, i) hb_[i].correctBoundaryConditions();
+}
+
+
+void Foam::redCellSpecies::updateObservables()
+{
+    PO2_.primitiveFieldRef() = a_.primitiveField()/beta_;
+    PO2_.correctBoundaryConditions();
+    SO2_.primitiveFieldRef() = 0;
+    const scalarField& V = mesh_.V();
+    scalarList vol(solid_.nRedCells(), Zero);
+    cellSO2_ = Zero;
+    cellPO2_ = Zero;
+    if (chemistry_ != chemistryType::none)
+    {
+        const scalar sites = kinetics_->sitesPerTetramer();
+        for (const label c : cytosolCells_)
+        {
+            scalar bound = 0, tetramer = 0;
+            forAll(hb_, i)
+            {
+                bound += (hbBound_[i])*hb_[i][c];
+                tetramer += hb_[i][c];
+            }
+            SO2_[c] = tetramer > 0 ? bound/(sites*tetramer) : 0;
+        }
+    }
+    for (const label c : cytosolCells_)
+    {
+        const label k = cytosolOf_[c];
+        vol[k] += V[c];
+        cellSO2_[k] += V[c]*SO2_[c];
+        cellPO2_[k] += V[c]*PO2_[c];
+    }
+    forAll(vol, k)
+    {
+        if (vol[k] > 0)
+        {
+            cellSO2_[k] /= vol[k];
+            cellPO2_[k] /= vol[k];
+        }
+    }
+    SO2_.correctBoundaryConditions();
+}
+
+
+// * * * * * * * * * * * * * * * Member Functions  * * * * * * * * * * * * * //
+
+Foam::tmp<Foam::surfaceScalarField> Foam::redCellSpecies::meshFlux() const
+{
+    const scalar rDeltaT = 1/mesh_.time().deltaTValue();
+    tmp<surfaceScalarField> tphi
+    (
+        new surfaceScalarField
+        (
+            IOobject("meshSweepFlux", mesh_.time().timeName(), mesh_),
+            mesh_, dimensionedScalar("phi", dimVolume/dimTime, 0)
+        )
+    );
+    surfaceScalarField& phi = tphi.ref();
+    const faceList& faces = mesh_.faces();
+    const pointField& newPoints = mesh_.points();
+    forAll(mesh_.neighbour(), f)
+    {
+        phi[f] = rDeltaT*faces[f].sweptVol(lastPoints_, newPoints);
+    }
+    forAll(phi.boundaryField(), patchi)
+    {
+        scalarField& pphi = phi.boundaryFieldRef()[patchi];
+        const label start = mesh_.boundary()[patchi].patch().start();
+        forAll(pphi, i)
+        {
+            pphi[i] = rDeltaT*faces[start + i].sweptVol(lastPoints_, newPoints);
+        }
+    }
+    return tphi;
+}
+
+
+void Foam::redCellSpecies::solve
+(
+    const surfaceScalarField& phiConvect,
+    const scalar wallLabOffset
+)
+{
+    const scalar dt = mesh_.time().deltaTValue();
+    const scalarField& V = mesh_.V();
+    const scalarField V0(lastV_);
+    const scalar before = o2Content(V0);
+
+    // -- dissolved O2 ---------------------------------------------------------
+    const scalarField a0(a_.primitiveField());
+    const surfaceScalarField Df(o2Diffusivity());
+    fvScalarMatrix aEqn
+    (
+        fvm::div(phiConvect, a_, "div(phiRel,a)")
+      - fvm::laplacian(Df, a_, "laplacian(D,a)")
+    );
+    aEqn.diag() += V/dt;
+    aEqn.source() += a0*V0/dt;
+
+    // Robin wall flux where the lab position is permeable
+    const fvPatch& wall = mesh_.boundary()[wallPatch_];
+    const labelUList& wallCells = wall.faceCells();
+    const vectorField& Cf = wall.Cf();
+    const vectorField nf(wall.nf());
+    const scalarField& magSf = wall.magSf();
+    const scalarField& Dwall = Df.boundaryField()[wallPatch_];
+    scalarField K(wall.size(), Zero);
+    forAll(K, i)
+    {
+        const scalar x = Cf[i].x() + wallLabOffset;
+        if (x >= permeableStart_ && x <= permeableEnd_)
+        {
+            const label c = wallCells[i];
+            const scalar delta = mag(nf[i] & (Cf[i] - mesh_.C()[c]));
+            K[i] = magSf[i]/(1/wallTransfer_ + delta/Dwall[i]);
+            aEqn.diag()[c] += K[i];
+            aEqn.source()[c] += K[i]*wallO2_;
+        }
+    }
+    aEqn.solve(linearSolver_);
+
+    scalar wallIn = 0;
+    forAll(K, i)
+    {
+        if (K[i] > 0) wallIn += K[i]*(wallO2_ - a_[wallCells[i]]);
+    }
+    wallIn *= revolution_*dt;
+
+    // Transport fluxes (convective + diffusive, owner to neighbour) of the
+    // solved equation: through the boundary and through the membranes
+    const surfaceScalarField aFlux(aEqn.flux());
+    scalar out = 0;
+    forAll(aFlux.boundaryField(), patchi)
+    {
+        out += sum(aFlux.boundaryField()[patchi]);
+    }
+    out *= revolution_*dt;
+    membraneFlux_ = Zero;
+    for (label k = 0; k < solid_.nRedCells(); ++k)
+    {
+        scalar into = 0;
+        for (const label f : solid_.outerFaces(k))
+        {
+            into += (zoneKind_[mesh_.owner()[f]] == 1 ? -aFlux[f] : aFlux[f]);
+        }
+        membraneFlux_[k] = revolution_*into;
+    }
+
+    // -- hemoglobin -----------------------------------------------------------
+    if (hb_.size())
+    {
+        const surfaceScalarField DHb(hemoglobinDiffusivity());
+        const surfaceScalarField phiHb(hemoglobinFlux(phiConvect));
+        forAll(hb_, i)
+        {
+            volScalarField& h = hb_[i];
+            const scalarField h0(h.primitiveField());
+            fvScalarMatrix hEqn
+            (
+                fvm::div(phiHb, h, "div(phiHb,Hb)")
+              - fvm::laplacian(DHb, h, "laplacian(DHb,Hb)")
+            );
+            hEqn.diag() += V/dt;
+            hEqn.source() += h0*V0/dt;
+            hEqn.solve(linearSolver_);
+        }
+    }
+
+    // -- reactions ------------------------------------------------------------
+    react(dt);
+
+    // -- balance --------------------------------------------------------------
+    content_ = o2Content(V);
+    wallInflowRate_ = wallIn/dt;
+    outflowRate_ = out/dt;
+    stepResidual_ = (content_ - before - wallIn + out)/max(content_, VSMALL);
+    const scalar cumIn = balance_.get<scalar>("wallInflow") + wallIn;
+    const scalar cumOut = balance_.get<scalar>("outflow") + out;
+    balance_.set("wallInflow", cumIn);
+    balance_.set("outflow", cumOut);
+    totalResidual_ =
+        (content_ - balance_.get<scalar>("initialContent") - cumIn + cumOut)
+       /max(content_, VSMALL);
+
+    lastPoints_ = mesh_.points();
+    lastV_ = V;
+    updateObservables();
+
+    Info<< "    species: O2 content " << content_ << " mol, wall inflow " << wallInflowRate_
+        << " mol/s, outflow " << outflowRate_ << " mol/s, balance residual "
+        << stepResidual_ << " (step) " << totalResidual_ << " (run)";
+    if (solid_.nRedCells())
+    {
+        Info<< ", SO2 " << cellSO2_;
+    }
+    Info<< endl;
+}
+
+
+Foam::wordList Foam::redCellSpecies::columnNames() const
+{
+    DynamicList<word> names
+    ({
+        "o2_content_mol", "o2_wall_inflow_mol_s", "o2_outflow_mol_s",
+        "o2_balance_step", "o2_balance_run"
+    });
+    for (label k = 0; k < solid_.nRedCells(); ++k)
+    {
+        const word s("_" + Foam::name(k));
+        names.append("so2" + s);
+        names.append("po2_Pa" + s);
+        names.append("o2_membrane_flux_mol_s" + s);
+    }
+    return wordList(names);
+}
+
+
+Foam::scalarList Foam::redCellSpecies::columnValues() const
+{
+    DynamicList<scalar> v
+    ({
+        content_, wallInflowRate_, outflowRate_, stepResidual_, totalResidual_
+    });
+    for (label k = 0; k < solid_.nRedCells(); ++k)
+    {
+        v.append(cellSO2_[k]);
+        v.append(cellPO2_[k]);
+        v.append(membraneFlux_[k]);
+    }
+    return scalarList(v);
+}

@@ -1,0 +1,96 @@
+"""The species part of an rbcFoam case: ``constant/speciesProperties`` and
+``constant/hemoglobinKinetics`` for a scene with ``physics.species`` on.
+
+Everything rbcFoam's ``redCellSpecies`` reads comes from the scene's ``oxygen``
+section (SI here, the scene's units converted) and the hemoglobin mechanism
+(``foamrbc/chemistry/hemoglobin.yaml``, exported by ``foam_export``; its φ from
+the scene's ``kinetics.phi`` when given). The O2 solubility β is the mechanism's:
+the calibration (P50 = 27 mmHg) is made with it, so a scene asking for another β
+is refused rather than silently inconsistent.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .chemistry.foam_export import write_foam_dictionary
+from .chemistry.mechanism import DEFAULT_MECHANISM_PATH, load_mechanism
+from .chemistry.units import MMHG_PA
+from .errors import SceneError
+
+UM = 1e-6
+
+#: Linear solver of every species equation. The balance residual per step is
+#: ~ the solver's residual; 1e-13 keeps it below 1e-9 of the content on smoke
+#: (tests/test_rbcfoam_oxygen.py) at a few iterations per solve.
+LINEAR_SOLVER = {"solver": "PBiCGStab", "preconditioner": "DILU", "tolerance": 1e-13, "relTol": 0,
+                 "maxIter": 2000}
+#: ODE solver of the reactions per cytosol cell (hemoglobinKinetics): seulex at
+#: relTol 1e-8 was within 1e-8 in SO2 of SciPy/Cantera (tests/test_kinetics_openfoam.py)
+ODE_SOLVER = {"solver": "seulex", "absTol": 1e-12, "relTol": 1e-8}
+
+
+def mechanism_for(scene: dict):
+    settings = scene.get("kinetics") or {}
+    mech = load_mechanism(settings.get("mechanism") or DEFAULT_MECHANISM_PATH)
+    if settings.get("phi") is not None:
+        mech = mech.with_phi(settings["phi"])
+    return mech
+
+
+def _entry(value) -> str:
+    if isinstance(value, bool):
+        return "yes" if value else "no"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def _block(name: str, entries: dict, indent: str = "") -> str:
+    body = "\n".join(f"{indent}    {k:<20}{_entry(v)};" for k, v in entries.items())
+    return f"{indent}{name}\n{indent}{{\n{body}\n{indent}}}\n"
+
+
+def species_properties(scene: dict, beta_molm3_per_Pa: float) -> str:
+    ox = scene["oxygen"]
+    chem = scene["physics"]["chemistry"]
+    scene_beta = ox["solubility_mol_m3_mmHg"] / MMHG_PA
+    if abs(scene_beta / beta_molm3_per_Pa - 1) > 1e-6:
+        raise SceneError("oxygen.solubility_mol_m3_mmHg", ox["solubility_mol_m3_mmHg"],
+                         f"the mechanism's beta, {beta_molm3_per_Pa * MMHG_PA:.6g} mol/(m3 mmHg) (its P50 "
+                         "calibration uses it; change hemoglobin.yaml and recalibrate instead)")
+    text = [
+        "FoamFile { version 2.0; format ascii; class dictionary; object speciesProperties; }",
+        f"// Dissolved O2 and hemoglobin for rbcFoam (redCellSpecies), from scene {scene['scene']}'s",
+        "// oxygen section; concentrations mol/m3, pressures Pa, lengths m (the lab frame).",
+        "",
+        "active          yes;",
+        f"chemistry       {chem};   // kinetic | equilibrium | none (dissolved O2 only)",
+        f"tetramer        {ox['hemoglobin_tetramer_mM']!r};   // hemoglobin tetramer in the cytosol [mol/m3]",
+        "",
+        _block("diffusivity", {"plasma": ox["D_plasma_m2_s"], "membrane": ox["D_cytosol_m2_s"],
+                               "cytosol": ox["D_cytosol_m2_s"], "hemoglobin": ox["D_hemoglobin_m2_s"]}),
+        "// PO2 everywhere at t = 0, hemoglobin at equilibrium with it",
+        _block("initialState", {"PO2": ox["initial_PO2_mmHg"] * MMHG_PA}),
+        "// alveolar flux h (beta P_A - a), h = barrierDiffusivity/barrierThickness, where the",
+        "// lab position of the wall face lies in [permeableStart, permeableEnd]",
+        _block("wall", {"patch": "wall", "alveolarPO2": ox["alveolar_PO2_mmHg"] * MMHG_PA,
+                        "barrierThickness": ox["barrier_thickness_um"] * UM,
+                        "barrierDiffusivity": ox["D_cytosol_m2_s"],
+                        "permeableStart": ox["permeable_start_um"] * UM,
+                        "permeableEnd": ox["permeable_end_um"] * UM}),
+        _block("linearSolver", LINEAR_SOLVER),
+        _block("ODESolver", ODE_SOLVER),
+    ]
+    return "\n".join(text)
+
+
+def write_species_files(scene: dict, case_dir: Path) -> list[Path]:
+    """Write constant/speciesProperties and constant/hemoglobinKinetics; return their paths."""
+    mech = mechanism_for(scene)
+    constant = Path(case_dir) / "constant"
+    constant.mkdir(parents=True, exist_ok=True)
+    kinetics = write_foam_dictionary(mech, constant / "hemoglobinKinetics")
+    props = constant / "speciesProperties"
+    props.write_text(species_properties(scene, mech.beta_molm3_per_Pa))
+    return [props, kinetics]
