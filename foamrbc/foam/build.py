@@ -100,6 +100,17 @@ def _sync_sources(source: Path, target: Path) -> None:
             path.unlink()
 
 
+def _drop_stale_dependencies(tree: Path) -> None:
+    """A seed from another branch's build can hold lnInclude links to headers these sources do not
+    have, and wmake dependency files naming them ("No rule to make target ...lnInclude/X.H"): drop
+    the dangling links and every .dep file (wmake regenerates them; objects are kept)."""
+    for link in tree.rglob("lnInclude/*"):
+        if link.is_symlink() and not link.exists():
+            link.unlink()
+    for dep in tree.rglob("*.dep"):
+        dep.unlink()
+
+
 def build_status(installation: OpenFOAMInstallation | None = None) -> dict:
     """What `foamrbc doctor` reports: hash, whether it is built, where, and which programs."""
     inst = installation or find_installation()
@@ -140,6 +151,7 @@ def _build_locked(force: bool, progress, installation: OpenFOAMInstallation | No
     src_copy = bd.root / "src"
     _seed_from_previous_build(src_copy)
     _sync_sources(CXX_SOURCE_DIR, src_copy)
+    _drop_stale_dependencies(src_copy)
     bd.bin.mkdir(parents=True)
     bd.lib.mkdir(parents=True)
     env = inst.build_env(bd.bin, bd.lib)
