@@ -101,12 +101,13 @@ def _sync_sources(source: Path, target: Path) -> None:
 
 
 def _drop_stale_dependencies(tree: Path) -> None:
-    """A seed from another branch's build can hold lnInclude links to headers these sources do not
-    have, and wmake dependency files naming them ("No rule to make target ...lnInclude/X.H"): drop
-    the dangling links and every .dep file (wmake regenerates them; objects are kept)."""
-    for link in tree.rglob("lnInclude/*"):
-        if link.is_symlink() and not link.exists():
-            link.unlink()
+    """A seed from another branch's build has lnInclude folders that miss this branch's new headers
+    and hold links to headers it does not have, and wmake dependency files naming them ("No rule to
+    make target ...lnInclude/X.H"): drop the lnInclude folders and every .dep file (wmake
+    regenerates both; objects are kept)."""
+    for folder in sorted(tree.rglob("lnInclude"), reverse=True):
+        if folder.is_dir() and not folder.is_symlink():
+            shutil.rmtree(folder)
     for dep in tree.rglob("*.dep"):
         dep.unlink()
 
