@@ -48,12 +48,20 @@ def test_run_on_a_scene_without_its_solver_says_what_is_missing(tmp_path, capsys
     assert main(["make-case", "capillary-1", "-o", str(case)]) == 0
     assert main(["make-case", "capillary-1", "-o", str(case)]) == 1, "an existing case is not overwritten"
     assert "--force" in capsys.readouterr().err
-    # oxygen transport is not part of this version yet: the run must say so, not crash or hang
+    # an oxygen scene's case carries the species dictionaries rbcFoam reads
     oxygen = tmp_path / "o2"
     assert main(["make-case", "oxygen-6.5", "-o", str(oxygen)]) == 0
-    assert main(["run", str(oxygen)]) == 1
+    props = (oxygen / "constant" / "speciesProperties").read_text()
+    assert "chemistry       kinetic;" in props and (oxygen / "constant" / "hemoglobinKinetics").is_file()
+    # species without red cells have no solver: the run must say so, not crash or hang
+    scene = tmp_path / "plasma-o2.yaml"
+    scene.write_text("scene: plasma-o2\nphysics: {species: true}\ncells: {count: 0}\n"
+                     "capillary: {radius_um: 3.0, start_um: -10, end_um: 10}\nmesh: {size_um: 1.0}\n")
+    plasma = tmp_path / "plasma-o2"
+    assert main(["make-case", str(scene), "-o", str(plasma)]) == 0
+    assert main(["run", str(plasma)]) == 1
     err = capsys.readouterr().err
-    assert "physics.species" in err and "mesh is ready" in err
+    assert "physics.species" in err and "rbcFoam only" in err
 
 
 def test_rendered_dictionaries_parse_and_carry_the_scene(tmp_path):
