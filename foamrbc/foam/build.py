@@ -100,12 +100,26 @@ def _sync_sources(source: Path, target: Path) -> None:
             path.unlink()
 
 
+def _drop_stale_dependencies(tree: Path) -> None:
+    """A seed from another branch's build has lnInclude folders that miss this branch's new headers
+    and hold links to headers it does not have, and wmake dependency files naming them ("No rule to
+    make target ...lnInclude/X.H"): drop the lnInclude folders and every .dep file (wmake
+    regenerates both; objects are kept)."""
+    for folder in sorted(tree.rglob("lnInclude"), reverse=True):
+        if folder.is_dir() and not folder.is_symlink():
+            shutil.rmtree(folder)
+    for dep in tree.rglob("*.dep"):
+        dep.unlink()
+
+
 def _wmake_all(inst: OpenFOAMInstallation, bd: BuildDir, progress, seeded: bool) -> None:
     shutil.rmtree(bd.root, ignore_errors=True)
     src_copy = bd.root / "src"
     if seeded:
         _seed_from_previous_build(src_copy)
     _sync_sources(CXX_SOURCE_DIR, src_copy)
+    if seeded:
+        _drop_stale_dependencies(src_copy)
     bd.bin.mkdir(parents=True)
     bd.lib.mkdir(parents=True)
     env = inst.build_env(bd.bin, bd.lib)
@@ -162,8 +176,8 @@ def _build_locked(force: bool, progress, installation: OpenFOAMInstallation | No
     try:
         _wmake_all(inst, bd, progress, seeded=True)
     except BuildError:
-        # the previous build's dependency files can name headers these sources no longer have
-        # (another branch's, a deleted one): make then stops before compiling anything
+        # whatever the seeded tree still gets wrong (it has another branch's objects), a build
+        # from scratch is only slower
         progress("incremental build failed; building from scratch")
         _wmake_all(inst, bd, progress, seeded=False)
     record = {
