@@ -171,7 +171,7 @@ def make_diffusion_sphere_case(case, *, layers: int = 4, angular_cells: int = 16
     for key, value in (("adjustTimeStep", "no"), ("writeInterval", write_every), ("purgeWrite", 0)):
         _set_entry(control, key, value)
 
-    scene = resolve({"scene": "oxygen-sphere", "physics": {"species": True, "chemistry": chemistry},
+    scene = resolve({"scene": "oxygen-sphere", "physics": {"species": True, "chemistry": chemistry, "frame": "ale"},
                      "capillary": {"radius_um": 3.0, "start_um": -10, "end_um": 10},
                      "cells": {"count": 1, "radius_um": 1.5, "mean_position_um": 0},
                      "mesh": {"size_um": 0.6, "upstream_margin_um": 2, "downstream_margin_um": 2},

@@ -43,7 +43,7 @@ def write_stretched_cell(case: Path, *, stretch: float = 1.2, tube_radius: float
     """Write the case into ``case`` (must not exist). The volume is not restored by default
     (``conserveVolume no``), so the recorded volume is what the discretisation conserves."""
     case = Path(case)
-    scene = resolve({"scene": "stretched-cell-relaxation",
+    scene = resolve({"scene": "stretched-cell-relaxation", "physics": {"frame": "ale"},
                      "capillary": {"radius_um": tube_radius / UM, "start_um": -30, "end_um": 30},
                      "cells": {"count": 1, "mean_position_um": 0},
                      "mesh": {"size_um": size / UM, "membrane_layers": membrane_layers,

@@ -198,7 +198,7 @@ def _template_scene(shear_modulus, yeoh_c, end_s, dt_s, max_dt_s):
     from foamrbc.scene import resolve
 
     # any small rbcFoam scene: only its dictionaries are kept, the mesh is replaced
-    return resolve({"scene": "shell-inflation",
+    return resolve({"scene": "shell-inflation", "physics": {"frame": "ale"},
                     "capillary": {"radius_um": 3.0, "start_um": -10, "end_um": 10},
                     "cells": {"count": 1, "radius_um": 1.5, "mean_position_um": 0},
                     "membrane": {"law": "yeoh", "shear_modulus_Pa": shear_modulus, "yeoh_C_Pa": yeoh_c},

@@ -81,7 +81,7 @@ def write_prestressed_sphere(case: Path, *, radius: float = 2 * UM, stretch: flo
     """
     case = Path(case)
     thickness = 0.2 * UM
-    scene = resolve({"scene": "prestressed-sphere",
+    scene = resolve({"scene": "prestressed-sphere", "physics": {"frame": "ale"},
                      "capillary": {"radius_um": 2 * radius / UM, "start_um": -20, "end_um": 20},
                      "cells": {"count": 1, "radius_um": radius / UM, "mean_position_um": 0},
                      "mesh": {"size_um": size / UM, "upstream_margin_um": 5, "downstream_margin_um": 5},
