@@ -14,10 +14,12 @@ interrupted steady solve continues from its latest written iteration.
 
 from __future__ import annotations
 
+import csv
 import math
 import re
 import shutil
 import sys
+import time
 from pathlib import Path
 
 from tqdm import tqdm
@@ -147,12 +149,36 @@ def set_aside_incomplete_times(case: Path) -> list[str]:
     return moved
 
 
+def run_summary(case: Path, scene: dict, wall_s: float) -> str:
+    """One line for the end of a run: simulated time, distance the cells travelled, steps, remeshes,
+    wall time of this invocation."""
+    from .remesh import remesh_count
+
+    steps_csv = case / "postProcessing" / "rbcFoam" / "steps.csv"
+    with open(steps_csv) as f:
+        rows = list(csv.DictReader(f))
+    if not rows:
+        return f"{case}: no step completed ({wall_s:.0f} s)"
+    n = scene["cells"]["count"]
+
+    def mean_x(row):
+        return sum(float(row[f"centroid_x_m_{k}"]) for k in range(n)) / n
+
+    # the first step's start is one step before its end; cells move ~U dt in it
+    first, last = rows[0], rows[-1]
+    start_x = mean_x(first) - float(first["dt_s"]) * sum(float(first[f"velocity_x_m_s_{k}"]) for k in range(n)) / n
+    return (f"{case}: t = {float(last['time_s']):.6g} s, cells moved {1e6 * (mean_x(last) - start_x):.2f} um "
+            f"(now at {1e6 * mean_x(last):.2f} um), {len(rows)} steps, {remesh_count(case)} remeshes, "
+            f"wall time {wall_s:.0f} s")
+
+
 def _run_cells(case: Path, scene: dict, marker: Path) -> None:
     from .rbcfoam_run import run_rbcfoam
 
     from .post.results import ResultsWriter
     from .remesh import remesh
 
+    started = time.perf_counter()
     for name in set_aside_incomplete_times(case):
         print(f"{case}: time {name} was cut short (killed while writing?); set aside in "
               f"history/incomplete-{name}, resuming from the time before", file=sys.stderr)
@@ -176,6 +202,7 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
         print(f"{case}: remeshed at t = {latest.name} s ({outcome.reason}): {summary['cells_before']} -> "
               f"{summary['cells_after']} cells in {summary['seconds']} s; old mesh and times in "
               f"{summary['archive']}", file=sys.stderr)
+    print(run_summary(case, scene, time.perf_counter() - started))
     if outcome.state == "finished":
         marker.write_text(f"rbcFoam t = {outcome.time_s}\n")
         return

@@ -26,6 +26,9 @@ def test_smoke_scene_runs_and_writes_its_records(tmp_path, capsys):
     case = tmp_path / "smoke"
     assert main(["make-case", "smoke", "-o", str(case)]) == 0
     assert main(["run", str(case)]) == 0, capsys.readouterr().err
+    # the one-line summary at the end: distance, steps, remeshes, wall time
+    summary = [line for line in capsys.readouterr().out.splitlines() if "cells moved" in line]
+    assert len(summary) == 1 and " 2 steps, 0 remeshes, wall time " in summary[0], summary
     with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
         rows = list(csv.DictReader(f))
     scene = load_scene(case / "scene.yaml")
