@@ -109,16 +109,20 @@ def test_seed_cell_in_a_straight_capillary_forms_a_parachute(tmp_path):
     # the window for the steady parachute (the seed reports 0.55) ...
     ratio = float(last["aspect_ratio_0"])
     assert 0.4 < ratio < 0.8
-    # ... and the parachute stays formed over the last 20 ms. Not asserted: steadiness. L/D rises to
-    # ~0.626 by 50 ms, but each remesh knocks it down by up to 1 % (0.6265 -> 0.618 at the 54 ms
-    # remesh, 0.608 at 60 ms): the remeshed state is not yet faithful enough (see the note)
-    late = [float(r["aspect_ratio_0"]) for r in rows if float(r["time_s"]) >= 0.04]
-    assert 0.4 < min(late) and max(late) < 0.8
+    # ... reached and steady: over the last 10 ms L/D moves by less than 1 % (measured 0.38 %,
+    # 0.6270 -> 0.6294; the relaxation case's slow shape modes have time constants of 10-25 ms, so
+    # the approach is not over, but it is slow). Before the membrane cells kept their volume and the
+    # remesh kept the band, each remesh moved L/D by up to 1 % and this did not hold.
+    def aspect_at(t):
+        return float(min(rows, key=lambda r: abs(float(r["time_s"]) - t))["aspect_ratio_0"])
+
+    assert abs(aspect_at(0.06) / aspect_at(0.05) - 1) < 0.01
     # the cell runs ahead of the mean plasma velocity Q / (pi R^2)
     radius = scene["capillary"]["radius_um"] * UM
     assert float(last["velocity_x_m_s_0"]) > flow_rate(scene) / (math.pi * radius**2)
     # the volume is restored each step by a dilation (conserveVolume yes); the restoring factor stays
     # below 1e-3 per step, remeshes included, so the shape is not being inflated or crushed
+    # (measured 4.2e-4 at most, 0.39 % net over the run)
     assert max(abs(float(r["volume_correction_0"])) for r in rows) < 1e-3
 
 
