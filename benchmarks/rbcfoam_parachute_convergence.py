@@ -6,7 +6,7 @@ against the plasma-only Poiseuille value of the section, remeshes, steps, wall t
 differences between levels — the convergence the rbcFoam issue asks the note to state.
 
     .venv/bin/python benchmarks/rbcfoam_parachute_convergence.py [--end 0.06] [--sizes 0.7 0.5]
-                                                                [--max-dts 2e-3 1e-3]
+                                                                [--max-dts 2e-3 1e-3] [--at T]
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from foamrbc.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
 
 
-def run(root: Path, size: float, max_dt: float, end: float) -> dict:
+def run(root: Path, size: float, max_dt: float, end: float, at: float) -> dict:
     raw = load_scene("parachute")
     base_dir = raw.pop("_base_dir", None)
     raw["mesh"]["size_um"] = size
@@ -38,7 +38,10 @@ def run(root: Path, size: float, max_dt: float, end: float) -> dict:
     wall = time.perf_counter() - started
     with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
         rows = list(csv.DictReader(f))
-    last = rows[-1]
+    # compared at `at`, not at the end: the window is 75 um, and past ~80 ms the cell is close
+    # enough to the outlet's imposed profile for L/D to feel it (0.63 -> 0.68 by 92 ms, where the
+    # cell leaves the meshed stretch and the run stops)
+    last = min(rows, key=lambda r: abs(float(r["time_s"]) - at))
     radius = scene["capillary"]["radius_um"] * layout.UM
     q = layout.flow_rate(scene)
     length = (scene["capillary"]["end_um"] - scene["capillary"]["start_um"]) * layout.UM
@@ -58,14 +61,16 @@ def main() -> int:
     ap.add_argument("--end", type=float, default=0.06)
     ap.add_argument("--sizes", type=float, nargs="+", default=[0.7, 0.5])
     ap.add_argument("--max-dts", type=float, nargs="+", default=[2e-3, 1e-3])
+    ap.add_argument("--at", type=float, default=None, help="compare the runs at this time [s] (default: --end)")
     args = ap.parse_args()
     root = Path(tempfile.mkdtemp(prefix="parachute-"))
     finest, smallest = min(args.sizes), min(args.max_dts)
     plan = [(s, smallest) for s in sorted(args.sizes, reverse=True)]
     plan += [(finest, dt) for dt in sorted(args.max_dts, reverse=True) if dt != smallest]
-    results = {key: run(root, *key, args.end) for key in plan}
+    at = args.end if args.at is None else args.at
+    results = {key: run(root, *key, args.end, at) for key in plan}
     ref = results[(finest, smallest)]
-    print(f"\nparachute at t = {args.end:g} s; reference size {finest:g} um, max dt {smallest:g} s; cases in {root}")
+    print(f"\nparachute at t = {at:g} s (runs to {args.end:g} s); reference size {finest:g} um, max dt {smallest:g} s; cases in {root}")
     print(f"{'size um':>7} {'max dt':>7} {'steps':>5} {'remesh':>6} {'wall s':>7} {'L/D':>7} {'dL/D 5ms':>9} "
           f"{'L/D diff':>9} {'Uc/Um':>7} {'Uc diff':>8} {'dp/Q / Pois':>11} {'max dV corr':>11}")
     for (size, dt), r in results.items():

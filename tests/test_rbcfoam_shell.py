@@ -134,10 +134,10 @@ def inflated(tmp_path_factory):
     build(progress=lambda *_: None)
     runs = {}
 
-    def get(stretch):
+    def get(stretch, **kw):
         if stretch not in runs:
             case = tmp_path_factory.mktemp(f"shell-{stretch:g}") / "case"
-            shell = make_shell_case(case, stretch=stretch)
+            shell = make_shell_case(case, stretch=stretch, **kw)
             runs[stretch] = (shell, run_shell_case(shell))
         return runs[stretch]
 
@@ -181,13 +181,16 @@ def test_outer_radius_at_10_percent_stretch(inflated):
     _check_inflated(*inflated(1.1))
 
 
-# Not a test yet: 30 % stretch. Since rbcFoam takes F from the points and holds every membrane
-# cell's volume (before: F integrated from grad u drifted in the pole cells, det F up to 2.7, and the
-# run stopped for remeshing at 3-5 ms, 3-5 % short), the default case (4 layers) reaches 10 ms with
-# b 0.64 % short of exact and the shell's volume kept to 3e-14 — but still approaching: drift 6e-3
-# over the last fifth, against the 1e-3 asserted above, and ~160 step retries (8.8 min on a loaded
-# machine). A longer run is needed before this is a test; benchmarks/rbcfoam_shell_inflation.py
-# --stretch 1.3 reproduces it.
+@pytest.mark.openfoam
+@pytest.mark.build
+@pytest.mark.slow
+def test_outer_radius_at_30_percent_stretch(inflated):
+    # The Yeoh law stiffens: the outer iterations need over-damping (elasticViscosityFactor 2) and
+    # the velocity-change criterion alone (residual floor, see make_shell_case); the approach is
+    # slower (time constant ~4 ms against ~1.5 ms at 10 %), so 30 ms. Measured at 20 ms: b 0.26 %
+    # above exact, drift 1.8e-3, shell volume kept to 8e-13. Before rbcFoam took F from the points
+    # and held the membrane cells' volumes, this stopped for remeshing at 3-5 ms, 3-5 % short.
+    _check_inflated(*inflated(1.3, end_s=0.03, elastic_viscosity_factor=2.0, residual_tolerance=1e-2))
 
 
 def test_time_directories_skip_post_processing_only_directories(tmp_path):

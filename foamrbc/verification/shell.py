@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from foamrbc.mesh.meridian import MeridianMesh
+from foamrbc.verification.controls import set_rbc_controls
 
 UM = 1e-6
 
@@ -222,7 +223,8 @@ def _set_entry(path: Path, key: str, value) -> None:
 def make_shell_case(case, *, stretch: float | None = None, pressure: float | None = None, layers: int = 4,
                     angular_cells: int | None = None, shear_modulus: float = 56.5, yeoh_c: float = 56.5 / 30,
                     viscosity: float | dict = 1e-3, end_s: float = 0.01, dt_s: float = 1e-5,
-                    max_dt_s: float = 2e-4, tolerance: float = 1e-3, velocity_scale: float | None = None,
+                    max_dt_s: float = 2e-4, tolerance: float = 1e-3, residual_tolerance: float | None = None,
+                    elastic_viscosity_factor: float = 1.0, velocity_scale: float | None = None,
                     source_radius: float = SOURCE_RADIUS, far_radius: float = FAR_RADIUS) -> ShellCase:
     """Write the shell-inflation case into ``case`` (which must not exist or be empty).
 
@@ -230,7 +232,8 @@ def make_shell_case(case, *, stretch: float | None = None, pressure: float | Non
     ``viscosity`` [Pa s], one value for the three zones (or a dict by zone), sets only how fast the
     quasi-static state is approached, not the state: with 1e-3 Pa s the relaxation time is about
     1.5 ms (85 μ/G0), set mostly by the inflow through the source sphere (see below).
-    ``tolerance`` is rbcFoam's outerTolerance and residualTolerance. ``velocity_scale`` [m/s], the
+    ``tolerance`` is rbcFoam's outerTolerance and (unless ``residual_tolerance`` is given)
+    residualTolerance; ``elastic_viscosity_factor`` is RBC.elasticViscosityFactor. ``velocity_scale`` [m/s], the
     floor of the outer iterations' relative velocity change, defaults to G0 (B − A)/μ/100.
 
     Choices, measured on this case (10 % stretch, 4 layers, 32 angles; see the report in
@@ -248,6 +251,12 @@ def make_shell_case(case, *, stretch: float | None = None, pressure: float | Non
     - tolerance 1e-3 instead of 1e-6: same state (b within 3e-5 of a 1e-4 run at 10 %), 2-3×
       fewer outer iterations; nOuterCorrectors 40, so that a step that will not converge is
       retried soon;
+    - at 30 % stretch (the Yeoh law stiffens): elastic_viscosity_factor 2 and residual_tolerance
+      1e-2. With the defaults the outer iterations failed at steps above ~2e-5 s (161 retries,
+      8.8 min to 10 ms); the normalised momentum residual floors at ~1e-3 as the shell comes to
+      rest (OpenFOAM normalises by the solution's own size), so the velocity-change criterion is
+      the one that decides there; over-damping the positions' fixed point does not change the
+      converged state. With both: 2 retries, 70 s to 20 ms;
     - every step written, the last two kept (purgeWrite): with adjustableRunTime a step retried
       at the write time could step over it and leave the final state unwritten.
     """
@@ -300,9 +309,11 @@ def make_shell_case(case, *, stretch: float | None = None, pressure: float | Non
         _set_entry(control, key, value)
     fv = case / "system" / "fvSolution"
     _sub(fv, r"(\nRBC\s*\{)", r"\1\n    conserveVolume      no;   // the shell's enclosed volume must change")
+    residual = tolerance if residual_tolerance is None else residual_tolerance
     for key, value in (("nOuterCorrectors", 40), ("outerTolerance", repr(tolerance)),
-                       ("residualTolerance", repr(tolerance)), ("velocityScale", f"{velocity_scale:.6g}")):
+                       ("residualTolerance", repr(residual)), ("velocityScale", f"{velocity_scale:.6g}")):
         _set_entry(fv, key, value)
+    set_rbc_controls(case, {"elasticViscosityFactor": repr(float(elastic_viscosity_factor))})
 
     return ShellCase(case=case, pressure_Pa=float(pressure), exact_outer_radius_m=exact, layers=layers,
                      angular_cells=mesh.info["structured"][1], n_cells=summary["n_cells"],
