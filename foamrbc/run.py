@@ -149,6 +149,17 @@ def set_aside_incomplete_times(case: Path) -> list[str]:
     return moved
 
 
+FUTILE_REMESHES = 3
+
+
+def _step_count(case: Path) -> int:
+    steps_csv = case / "postProcessing" / "rbcFoam" / "steps.csv"
+    if not steps_csv.is_file():
+        return 0
+    with open(steps_csv) as f:
+        return max(0, sum(1 for _ in f) - 1)
+
+
 def run_summary(case: Path, scene: dict, wall_s: float) -> str:
     """One line for the end of a run: simulated time, distance the cells travelled, steps, remeshes,
     wall time of this invocation."""
@@ -183,10 +194,23 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
         print(f"{case}: time {name} was cut short (killed while writing?); set aside in "
               f"history/incomplete-{name}, resuming from the time before", file=sys.stderr)
     last_remesh = None
+    # remeshes in a row that each bought at most one step: the fresh mesh is as bad as the old one
+    # (the membrane band itself is distorted, which remeshing the fluid cannot mend)
+    futile = 0
+    steps_before = _step_count(case)
     while True:
         outcome = run_rbcfoam(case, scene)
         if outcome.state != "remesh":
             break
+        steps_now = _step_count(case)
+        futile = futile + 1 if steps_now - steps_before <= 1 else 0
+        steps_before = steps_now
+        if futile >= FUTILE_REMESHES:
+            raise FoamrbcError(
+                f"rbcFoam asked for a remesh after a single step {futile} times in a row (last at t = "
+                f"{outcome.time_s:.6g} s: {outcome.reason}): a fresh mesh of the fluid does not restore the "
+                "quality, so the membrane's own cells are distorted (a kink the membrane mesh does not resolve: "
+                "try a finer mesh.size_um or more mesh.membrane_layers). Everything computed so far is kept.")
         latest = max(_time_dirs(case), key=lambda p: float(p.name))
         if scene["physics"]["species"]:
             raise MissingPhysicsError(

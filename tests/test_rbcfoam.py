@@ -101,3 +101,23 @@ def test_bad_case_file_fails_naming_the_entry(smoke_case, tmp_path, file, patter
     with pytest.raises(OpenFOAMError) as info:
         run_program("rbcFoam", case, env=built_env())
     assert named in info.value.foam_message
+
+
+def test_remeshing_that_does_not_restore_quality_stops_with_the_reason(tmp_path, capsys):
+    # a quality limit that no mesh of this geometry meets (the fresh smoke mesh has ~45 deg of
+    # non-orthogonality): every step asks for a remesh and every remesh is as bad as before; the run
+    # must stop saying so instead of remeshing after every step for ever
+    from foamrbc.scene import resolve
+
+    raw = load_scene("smoke")
+    base_dir = raw.pop("_base_dir", None)
+    raw.setdefault("quality", {})["max_non_orthogonality_deg"] = 5.0
+    raw["time"].update({"end_s": 1e-3, "write_interval_s": 1e-3})
+    case = tmp_path / "strict"
+    make_case(resolve(raw, base_dir=base_dir), case, progress=lambda *_: None)
+    assert main(["run", str(case)]) != 0
+    err = capsys.readouterr().err
+    assert "after a single step 3 times in a row" in err and "Everything computed so far is kept" in err
+    # three requests, each one step after the last: the first two were remeshed, the third stops
+    with open(case / "postProcessing" / "rbcFoam" / "remeshes.csv") as f:
+        assert len(f.read().splitlines()) - 1 == 2
