@@ -54,6 +54,8 @@ DESCRIPTIONS = {
     "wall_time_s": "wall-clock time since the solver (re)started",
     "membrane_cell_volume_error": "largest relative volume change of a membrane cell in the step's point motion, "
                                   "before rbcFoam restored it (incompressible membrane)",
+    "membrane_hourglass_m": "largest distance of a membrane point from where its cells' affine maps put it, "
+                            "before rbcFoam damped that hourglass mismatch",
     "camera_position_m": "camera position m_c (lab frame)",
     "camera_velocity_m_s": "camera velocity U_c = dm_c/dt",
     "camera_shift_m": "axial translation of the camera window from the scene's initial window (lab frame)",

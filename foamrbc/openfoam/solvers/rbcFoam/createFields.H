@@ -26,6 +26,7 @@ membraneSolid solid(mesh);
 autoPtr<membraneMeshMotion> motionPtr(cameraMeshMotion::New(mesh, solid));
 membraneMeshMotion& motion = motionPtr();
 membraneCellVolumes membraneVolumes(mesh, solid, membraneSolid::initialPoints(mesh));
+const membraneHourglass hourglass(membraneVolumes, hourglassDamping);
 const cameraMeshMotion* camera = dynamic_cast<const cameraMeshMotion*>(&motion);
 redCellMeasures measures(mesh, solid, camera != nullptr);
 

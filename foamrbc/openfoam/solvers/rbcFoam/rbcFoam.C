@@ -25,6 +25,7 @@ Description
 #include "membraneSolid.H"
 #include "membraneMeshMotion.H"
 #include "membraneCellVolumes.H"
+#include "membraneHourglass.H"
 #include "cameraMeshMotion.H"
 #include "redCellMeasures.H"
 #include "redCellSpecies.H"
@@ -240,6 +241,8 @@ int main(int argc, char *argv[])
             (
                 motion.advanceMembrane(points0, pointU, runTime.deltaTValue())
             );
+            info.membraneHourglass =
+                hourglass.apply(positions, solid.referencePoints(), motion);
             if (conserveMembraneCells)
             {
                 info.membraneVolumeError = membraneVolumes.apply(positions, motion);

@@ -21,6 +21,9 @@ const scalar elasticViscosityFactor = rbcDict.getOrDefault<scalar>("elasticVisco
 const bool conserveVolume = rbcDict.getOrDefault<bool>("conserveVolume", true);
 // keep every membrane cell's volume (membraneCellVolumes says why)
 const bool conserveMembraneCells = rbcDict.getOrDefault<bool>("conserveMembraneCells", true);
+// fraction of the membrane cells' hourglass mismatch removed per step
+// (membraneHourglass says why; 0 switches it off)
+const scalar hourglassDamping = rbcDict.getOrDefault<scalar>("hourglassDamping", 0.5);
 const bool consistent = rbcDict.getOrDefault<bool>("consistent", false);
 
 const bool adaptive = runTime.controlDict().getOrDefault<bool>("adjustTimeStep", true);

@@ -36,6 +36,9 @@ struct stepInfo
     //- Largest relative volume error of a membrane cell after the points
     //  moved, before membraneCellVolumes restored it
     scalar membraneVolumeError = 0;
+    //- Largest hourglass mismatch of a membrane point before membraneHourglass
+    //  damped it [m]
+    scalar membraneHourglass = 0;
     //- Camera frame only: m_c, U_c over the step and the window's axial
     //  shift from the scene's initial window
     scalar cameraPosition = 0;

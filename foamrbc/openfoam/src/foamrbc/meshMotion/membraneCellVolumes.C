@@ -147,13 +147,24 @@ Foam::scalar Foam::membraneCellVolumes::apply
             x[p] = motion.onWedge(p, m[p].x(), m[p].y());
         }
     }
+    alignTwins(x, motion);
+    return firstError;
+}
+
+
+void Foam::membraneCellVolumes::alignTwins
+(
+    pointField& x,
+    const membraneMeshMotion& motion
+) const
+{
     forAll(x, p)
     {
         const label f = frontTwin_[p];
         if (f != p)
         {
-            x[p] = motion.onWedge(p, m[f].x(), m[f].y());
+            const vector2D m(membraneMeshMotion::meridian(x[f]));
+            x[p] = motion.onWedge(p, m.x(), m.y());
         }
     }
-    return firstError;
 }

@@ -62,6 +62,12 @@ public:
         const pointField& initialPoints
     );
 
+    //- Ordered points of each membrane cell's front wedge face
+    const List<labelList>& polygons() const { return polygons_; }
+
+    //- Put every back-plane point at its front twin's meridian position
+    void alignTwins(pointField& x, const membraneMeshMotion& motion) const;
+
     //- Project the points x onto the membrane cell volume constraints;
     //  returns the largest relative volume error before the projection
     scalar apply(pointField& x, const membraneMeshMotion& motion) const;
