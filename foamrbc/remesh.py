@@ -1,7 +1,8 @@
 """Remesh an rbcFoam case around its current membranes, keeping the membranes' state.
 
 When the moving mesh's quality crosses the scene's limits, rbcFoam writes the time and stops with
-status ``remesh``. The flow is quasi-steady Stokes, so the only state of the run is in the membranes:
+status ``remesh``. The flow is quasi-steady Stokes, so the state of the run is in the membranes (and,
+with species, in the O2 and hemoglobin fields):
 their points' positions and reference positions (rbcFoam computes the deformation gradient from
 the two), plus each cell's target volume, ``constant/redCellVolumes0``, which does not change. So a
 remesh:
@@ -13,7 +14,10 @@ remesh:
    mesher needs the evenly resampled fallback below), so the membrane cells are unchanged;
 2. maps the reference positions of membrane points (the same point; after resampling the nearest
    old point, shifted by the same displacement), and U, p as the initial guess of the next step
-   (nearest old cell);
+   (nearest old cell); in a species run, the species (dissolved O2 and the hemoglobin species) by
+   overlap, conserving each zone's content of each species to round-off
+   (:mod:`foamrbc.species_remap`): each red cell keeps its O2, free and bound, and its heme, the
+   plasma its O2;
 3. copies the old constant/, system/, 0/ and the current time, and moves every earlier time
    directory, into ``history/remesh-N/`` (a case of its own: nothing computed is lost), makes the
    new mesh the case's ``constant/polyMesh`` and writes the current time's fields on it.
@@ -41,6 +45,7 @@ from .foam.fields import read_internal_field, write_vector_list
 from .mesh.measure import PolyMesh, faces_between, read_points, read_polymesh, zone_points
 from .mesh.meridian import MembraneContours, mesh_meridian
 from .mesh.polymesh import write_wedge_polymesh
+from .species_remap import SpeciesRemap, remap_species, species_fields
 
 REMESH_LOG = Path("postProcessing") / "rbcFoam" / "remeshes.csv"
 _TIME = re.compile(r"^[0-9.eE+-]+$")
@@ -173,6 +178,21 @@ def _replace_internal_field(text: str, kind: str, values: np.ndarray) -> str:
                   lambda _: entry, text, count=1, flags=re.S)
 
 
+def _remapped_species(scene: dict, now: Path, old: PolyMesh, points: np.ndarray,
+                      new: PolyMesh) -> tuple[dict[str, str], SpeciesRemap]:
+    """The text of each species field written at ``now`` and the fields remapped onto ``new``. The
+    files' boundary conditions are types only (zeroGradient, wedge) on patches the new mesh has
+    too, so each file is kept with its internal field replaced."""
+    names = species_fields(scene)
+    missing = [name for name in names if not (now / name).is_file()]
+    if missing:
+        raise FoamrbcError(f"cannot remesh {now.parent} at t = {now.name}: a species run, but {now} has no "
+                           f"{', '.join(missing)}; nothing was changed")
+    texts = {name: (now / name).read_text() for name in names}
+    values = {name: read_internal_field(now / name, n_cells=old.n_cells) for name in names}
+    return texts, remap_species(old, points, new, values)
+
+
 def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
     """Remesh ``case`` at its time directory ``time_name``; return a summary of the remesh."""
     started = time.perf_counter()
@@ -219,6 +239,8 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
     old_centres, new_centres = _cell_centres(old, points), _cell_centres(new, new.points)
     nearest = cKDTree(old_centres).query(new_centres)[1]
     fields = {name: read_internal_field(now / name, n_cells=len(old_centres)) for name in ("U", "p")}
+    species_files, species = _remapped_species(scene, now, old, points, new) if scene["physics"]["species"] \
+        else ({}, None)
     reference_old = read_points(case / "constant" / "pointReference")
     reference_new = new.points.copy()
     for k in range(n_red):
@@ -250,10 +272,14 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
             shutil.rmtree(entry) if entry.is_dir() else entry.unlink()
     (now / "U").write_text(_replace_internal_field((case / "0" / "U").read_text(), "vector", fields["U"][nearest]))
     (now / "p").write_text(_replace_internal_field((case / "0" / "p").read_text(), "scalar", fields["p"][nearest]))
+    for name, text in species_files.items():
+        (now / name).write_text(_replace_internal_field(text, "scalar", species.values[name]))
 
     summary = {"time_s": float(time_name), "cells_before": len(old_centres), "cells_after": len(new_centres),
                "seconds": round(time.perf_counter() - started, 2), "archive": str(archive.relative_to(case)),
                "resampled": resampled, "reason": reason}
+    if species is not None:
+        summary.update(species_max_rescale=species.max_rescale, species_uncovered_cells=species.uncovered_cells)
     log = case / REMESH_LOG
     log.parent.mkdir(parents=True, exist_ok=True)
     if not log.exists():

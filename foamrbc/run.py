@@ -212,10 +212,6 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
                 "quality, so the membrane's own cells are distorted (a kink the membrane mesh does not resolve: "
                 "try a finer mesh.size_um or more mesh.membrane_layers). Everything computed so far is kept.")
         latest = max(_time_dirs(case), key=lambda p: float(p.name))
-        if scene["physics"]["species"]:
-            raise MissingPhysicsError(
-                f"rbcFoam stopped at t = {latest.name} s for a remesh ({outcome.reason}), but remeshing does not "
-                "map the species (O2, hemoglobin) yet; everything computed so far is kept")
         if last_remesh is not None and float(latest.name) <= last_remesh:
             raise FoamrbcError(
                 f"rbcFoam asked for a remesh at t = {latest.name} s again, right after remeshing there "
@@ -223,9 +219,12 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
         summary = remesh(case, scene, latest.name, outcome.reason)
         ResultsWriter(case).add_remesh_event(float(latest.name), outcome.reason)
         last_remesh = float(latest.name)
+        species = "" if "species_max_rescale" not in summary else (
+            f"; species conserved per zone (the overlap mapping was off by at most "
+            f"{summary['species_max_rescale']:.1e} before the correction)")
         print(f"{case}: remeshed at t = {latest.name} s ({outcome.reason}): {summary['cells_before']} -> "
               f"{summary['cells_after']} cells in {summary['seconds']} s; old mesh and times in "
-              f"{summary['archive']}", file=sys.stderr)
+              f"{summary['archive']}{species}", file=sys.stderr)
     print(run_summary(case, scene, time.perf_counter() - started))
     if outcome.state == "finished":
         marker.write_text(f"rbcFoam t = {outcome.time_s}\n")

@@ -1,0 +1,59 @@
+"""Overlap remapping of cell fields between wedge meshes (foamrbc.mesh.overlap, foamrbc.species_remap),
+on plain tubes whose answers are known; the remesh of a species run is in test_remesh_species.py."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from foamrbc.geometry.capillary import ConstantProfile
+from foamrbc.mesh.measure import cell_volumes, read_polymesh
+from foamrbc.mesh.meridian import mesh_meridian
+from foamrbc.mesh.overlap import first_moment, meridian_polygons, triangle_overlap_moments
+from foamrbc.mesh.polymesh import write_wedge_polymesh
+from foamrbc.species_remap import remap_species
+
+UM = 1e-6
+
+
+def _tube(tmp_path, name: str, length_um: float, size_um: float):
+    mesh = mesh_meridian(ConstantProfile(3 * UM), [], 100 * UM, (100 + length_um) * UM, size=size_um * UM)
+    write_wedge_polymesh(mesh, tmp_path / name)
+    return read_polymesh(tmp_path / name)
+
+
+def test_triangle_overlap_is_the_first_moment_of_the_intersection():
+    # in (x, r): the triangles below r = 1 - x and below r = x share the triangle (0,0), (1,0),
+    # (0.5,0.5): area 1/4, centroid at r = 1/6, so ∫ r dA = 1/24
+    a = np.array([[[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]]])
+    b = np.array([[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]]])
+    assert triangle_overlap_moments(a, b)[0] == pytest.approx(1 / 24, rel=1e-14)
+    assert triangle_overlap_moments(a, a)[0] == pytest.approx(first_moment(a[0]), rel=1e-14)
+    assert triangle_overlap_moments(a, b + [2.0, 0.0])[0] == 0
+
+
+def test_remap_between_meshes_of_one_tube_keeps_a_uniform_state_and_every_content(tmp_path):
+    old, new = _tube(tmp_path, "old", 10, 0.5), _tube(tmp_path, "new", 10, 0.37)
+    x = np.array([polygon[:, 0].mean() for polygon in meridian_polygons(old, old.points)])
+    fields = {"uniform": np.full(old.n_cells, 0.0536), "linear": 1 + (x - 100 * UM) / (10 * UM)}
+    remap = remap_species(old, old.points, new, fields)
+    # the same region: the overlap alone conserves, to round-off
+    assert remap.max_rescale < 1e-13 and remap.uncovered_cells == 0
+    np.testing.assert_allclose(remap.values["uniform"], 0.0536, rtol=1e-13)
+    v_old, v_new = cell_volumes(old), cell_volumes(new)
+    for name, values in fields.items():
+        assert (remap.values[name] * v_new).sum() == pytest.approx((values * v_old).sum(), rel=1e-14)
+        assert values.min() - 1e-14 <= remap.values[name].min() and remap.values[name].max() <= values.max() + 1e-14
+
+
+def test_remap_onto_a_larger_region_fills_it_and_conserves_by_rescaling(tmp_path):
+    # the new tube is 10 % longer: its last cells overlap nothing and take the nearest old value,
+    # then the content is rescaled onto the larger volume (10 % lower concentration)
+    old, new = _tube(tmp_path, "old", 10, 0.5), _tube(tmp_path, "new", 11, 0.5)
+    remap = remap_species(old, old.points, new, {"a": np.full(old.n_cells, 2.0)})
+    assert remap.uncovered_cells > 0
+    v_old, v_new = cell_volumes(old), cell_volumes(new)
+    assert (remap.values["a"] * v_new).sum() == pytest.approx(2.0 * v_old.sum(), rel=1e-14)
+    np.testing.assert_allclose(remap.values["a"], 2.0 * v_old.sum() / v_new.sum(), rtol=1e-13)
+    assert remap.max_rescale == pytest.approx(1 - 10 / 11, rel=1e-3)
+
