@@ -115,13 +115,13 @@ def _run_simple_foam(case: Path, scene: dict) -> None:
         bar.close()
 
 
-def _complete(time_dir: Path, n_cells: int, n_points: int) -> bool:
-    """Whether a written time can be restarted from: U and p (and moved points) read in full."""
+def _complete(time_dir: Path, fields: list[str], n_cells: int, n_points: int) -> bool:
+    """Whether a written time can be restarted from: its fields (and moved points) read in full."""
     from .foam.fields import read_internal_field
     from .mesh.measure import read_points
 
     try:
-        for name in ("U", "p"):
+        for name in fields:
             if len(read_internal_field(time_dir / name, n_cells=n_cells)) != n_cells:
                 return False
         points = time_dir / "polyMesh" / "points"
@@ -132,7 +132,14 @@ def _complete(time_dir: Path, n_cells: int, n_points: int) -> bool:
 
 def set_aside_incomplete_times(case: Path) -> list[str]:
     """Move written times that a kill cut short to ``history/incomplete-T`` (newest first, until a
-    complete one), so that rbcFoam restarts from the last complete time. Returns their names."""
+    complete one), so that rbcFoam restarts from the last complete time. Returns their names.
+
+    Complete means U and p and, in a species run, the species fields: rbcFoam would start a missing
+    species afresh from the initial state, silently."""
+    from .species_remap import species_fields
+
+    scene = load_scene(case / "scene.yaml")
+    fields = ["U", "p", *(species_fields(scene) if scene["physics"]["species"] else [])]
     owner = (case / "constant" / "polyMesh" / "owner").read_text(errors="replace")
     m = re.search(r"nCells:\s*(\d+)\s+nFaces", owner)
     n_points = re.search(r"nPoints:\s*(\d+)", owner)
@@ -140,7 +147,7 @@ def set_aside_incomplete_times(case: Path) -> list[str]:
         return []
     moved = []
     for t in reversed(_time_dirs(case)):
-        if float(t.name) == 0 or _complete(t, int(m.group(1)), int(n_points.group(1))):
+        if float(t.name) == 0 or _complete(t, fields, int(m.group(1)), int(n_points.group(1))):
             break
         target = case / "history" / f"incomplete-{t.name}"
         target.parent.mkdir(exist_ok=True)

@@ -24,11 +24,14 @@ pytestmark = [pytest.mark.openfoam, pytest.mark.build,
 STEPS = 6
 
 
-def _smoke_case(path):
+def _smoke_case(path, species=False):
     raw = load_scene("smoke")
     base_dir = raw.pop("_base_dir", None)
     raw["time"].update({"end_s": STEPS * 1e-4, "dt_s": 1e-4, "max_dt_s": 1e-4, "adaptive": False,
                         "write_interval_s": 1e-4})
+    if species:  # O2 and hemoglobin, the whole window permeable
+        raw["physics"] = {"species": True}
+        raw["oxygen"] = {"permeable_start_um": -20.0, "permeable_end_um": 20.0}
     make_case(resolve(raw, base_dir=base_dir), path, progress=lambda *_: None)
     return path
 
@@ -36,6 +39,24 @@ def _smoke_case(path):
 def _rows(case):
     with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
         return list(csv.DictReader(f))
+
+
+def _run_killed_and_resumed(case):
+    """`foamrbc run` killed with kill -9 after 3 of the STEPS steps, then run again to the end."""
+    proc = subprocess.Popen([sys.executable, "-m", "foamrbc.cli", "run", str(case)], start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    steps_csv = case / "postProcessing" / "rbcFoam" / "steps.csv"
+    deadline = time.time() + 300
+    while time.time() < deadline:
+        if steps_csv.exists() and len(steps_csv.read_text().splitlines()) >= 4:  # header + 3 steps
+            break
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)  # the run loop and rbcFoam, mid-step
+    proc.wait()
+    done_before = len(_rows(case))
+    assert 3 <= done_before < STEPS
+
+    assert main(["run", str(case)]) == 0
 
 
 def test_killed_run_resumes_to_the_same_series(tmp_path):
@@ -48,20 +69,7 @@ def test_killed_run_resumes_to_the_same_series(tmp_path):
     assert max(written) == pytest.approx(STEPS * 1e-4)
 
     cut = _smoke_case(tmp_path / "cut")
-    proc = subprocess.Popen([sys.executable, "-m", "foamrbc.cli", "run", str(cut)], start_new_session=True,
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    steps_csv = cut / "postProcessing" / "rbcFoam" / "steps.csv"
-    deadline = time.time() + 300
-    while time.time() < deadline:
-        if steps_csv.exists() and len(steps_csv.read_text().splitlines()) >= 4:  # header + 3 steps
-            break
-        time.sleep(0.2)
-    os.killpg(proc.pid, signal.SIGKILL)  # the run loop and rbcFoam, mid-step
-    proc.wait()
-    done_before = len(_rows(cut))
-    assert 3 <= done_before < STEPS
-
-    assert main(["run", str(cut)]) == 0
+    _run_killed_and_resumed(cut)
     a, b = _rows(whole), _rows(cut)
     assert [float(r["time_s"]) for r in b] == pytest.approx([float(r["time_s"]) for r in a], rel=1e-9)
     # Same series. Measured differences after the restart (smoke, 6 steps, cut after 3): position and
@@ -73,6 +81,26 @@ def test_killed_run_resumes_to_the_same_series(tmp_path):
     for key, bound in bounds.items():
         assert [float(r[key]) for r in b] == pytest.approx([float(r[key]) for r in a], rel=bound), key
 
+def test_killed_species_run_resumes_to_the_same_species_series(tmp_path):
+    build(progress=lambda *_: None)
+    whole = _smoke_case(tmp_path / "whole", species=True)
+    assert main(["run", str(whole)]) == 0
+    cut = _smoke_case(tmp_path / "cut", species=True)
+    _run_killed_and_resumed(cut)
+    a, b = _rows(whole), _rows(cut)
+    assert [float(r["time_s"]) for r in b] == pytest.approx([float(r["time_s"]) for r in a], rel=1e-9)
+    # The species restart from the written fields (a, the hemoglobin species, the balance in
+    # uniform/speciesBalance) exactly: a resting sphere stopped and restarted repeats SO2, PO2 and
+    # the membrane flux to 1e-11 (the ODE solver's sub-step estimate starts afresh). What differs
+    # here is the flow's restart (above: velocity, mesh motion 1e-5): measured after the restart
+    # SO2 3.0e-7, PO2 2.4e-6, O2 content 1.4e-7 relative; the bounds are those x ~3.
+    bounds = {"so2_0": 1e-6, "po2_Pa_0": 1e-5, "o2_content_mol": 5e-7}
+    for key, bound in bounds.items():
+        assert [float(r[key]) for r in b] == pytest.approx([float(r[key]) for r in a], rel=bound), key
+    # the O2 balance since the start, carried over the kill, still closes (measured 2e-13 in both)
+    assert max(abs(float(r["o2_balance_run"])) for r in b) < 1e-9
+
+
 def test_a_time_cut_short_is_set_aside_not_restarted_from(tmp_path):
     case = _smoke_case(tmp_path / "case")
     assert main(["run", str(case)]) == 0
@@ -82,3 +110,18 @@ def test_a_time_cut_short_is_set_aside_not_restarted_from(tmp_path):
     u.write_text(u.read_text()[: len(u.read_text()) // 2])  # what a kill during the write leaves
     assert set_aside_incomplete_times(case) == [last.name]
     assert (case / "history" / f"incomplete-{last.name}" / "U").exists() and not last.exists()
+
+
+def test_a_time_whose_species_were_cut_short_is_set_aside(tmp_path):
+    # a kill while the species were written: U and p are complete, a hemoglobin field is not (or
+    # missing); restarting there would start that species afresh from the initial state
+    case = _smoke_case(tmp_path / "case", species=True)
+    assert main(["run", str(case)]) == 0
+    times = sorted((p for p in case.iterdir() if p.is_dir() and p.name[0].isdigit() and p.name != "0"),
+                   key=lambda p: float(p.name))
+    field = times[-1] / "H4_R"
+    field.write_text(field.read_text()[: len(field.read_text()) // 2])
+    (times[-2] / "a").unlink()
+    assert set_aside_incomplete_times(case) == [times[-1].name, times[-2].name]
+    assert times[-3].is_dir()
+
