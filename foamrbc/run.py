@@ -115,13 +115,13 @@ def _run_simple_foam(case: Path, scene: dict) -> None:
         bar.close()
 
 
-def _complete(time_dir: Path, n_cells: int, n_points: int) -> bool:
-    """Whether a written time can be restarted from: U and p (and moved points) read in full."""
+def _complete(time_dir: Path, fields: list[str], n_cells: int, n_points: int) -> bool:
+    """Whether a written time can be restarted from: its fields (and moved points) read in full."""
     from .foam.fields import read_internal_field
     from .mesh.measure import read_points
 
     try:
-        for name in ("U", "p"):
+        for name in fields:
             if len(read_internal_field(time_dir / name, n_cells=n_cells)) != n_cells:
                 return False
         points = time_dir / "polyMesh" / "points"
@@ -132,7 +132,14 @@ def _complete(time_dir: Path, n_cells: int, n_points: int) -> bool:
 
 def set_aside_incomplete_times(case: Path) -> list[str]:
     """Move written times that a kill cut short to ``history/incomplete-T`` (newest first, until a
-    complete one), so that rbcFoam restarts from the last complete time. Returns their names."""
+    complete one), so that rbcFoam restarts from the last complete time. Returns their names.
+
+    Complete means U and p and, in a species run, the species fields: rbcFoam would start a missing
+    species afresh from the initial state, silently."""
+    from .species_remap import species_fields
+
+    scene = load_scene(case / "scene.yaml")
+    fields = ["U", "p", *(species_fields(scene) if scene["physics"]["species"] else [])]
     owner = (case / "constant" / "polyMesh" / "owner").read_text(errors="replace")
     m = re.search(r"nCells:\s*(\d+)\s+nFaces", owner)
     n_points = re.search(r"nPoints:\s*(\d+)", owner)
@@ -140,7 +147,7 @@ def set_aside_incomplete_times(case: Path) -> list[str]:
         return []
     moved = []
     for t in reversed(_time_dirs(case)):
-        if float(t.name) == 0 or _complete(t, int(m.group(1)), int(n_points.group(1))):
+        if float(t.name) == 0 or _complete(t, fields, int(m.group(1)), int(n_points.group(1))):
             break
         target = case / "history" / f"incomplete-{t.name}"
         target.parent.mkdir(exist_ok=True)
@@ -212,10 +219,6 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
                 "quality, so the membrane's own cells are distorted (a kink the membrane mesh does not resolve: "
                 "try a finer mesh.size_um or more mesh.membrane_layers). Everything computed so far is kept.")
         latest = max(_time_dirs(case), key=lambda p: float(p.name))
-        if scene["physics"]["species"]:
-            raise MissingPhysicsError(
-                f"rbcFoam stopped at t = {latest.name} s for a remesh ({outcome.reason}), but remeshing does not "
-                "map the species (O2, hemoglobin) yet; everything computed so far is kept")
         if last_remesh is not None and float(latest.name) <= last_remesh:
             raise FoamrbcError(
                 f"rbcFoam asked for a remesh at t = {latest.name} s again, right after remeshing there "
@@ -223,9 +226,12 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
         summary = remesh(case, scene, latest.name, outcome.reason)
         ResultsWriter(case).add_remesh_event(float(latest.name), outcome.reason)
         last_remesh = float(latest.name)
+        species = "" if "species_max_rescale" not in summary else (
+            f"; species conserved per zone (the overlap mapping was off by at most "
+            f"{summary['species_max_rescale']:.1e} before the correction)")
         print(f"{case}: remeshed at t = {latest.name} s ({outcome.reason}): {summary['cells_before']} -> "
               f"{summary['cells_after']} cells in {summary['seconds']} s; old mesh and times in "
-              f"{summary['archive']}", file=sys.stderr)
+              f"{summary['archive']}{species}", file=sys.stderr)
     print(run_summary(case, scene, time.perf_counter() - started))
     if outcome.state == "finished":
         marker.write_text(f"rbcFoam t = {outcome.time_s}\n")
