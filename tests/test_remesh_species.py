@@ -9,6 +9,7 @@ with species after two steps of rbcFoam (so the fields are no longer uniform).
 from __future__ import annotations
 
 import csv
+import re
 import shutil
 from pathlib import Path
 
@@ -18,7 +19,8 @@ import pytest
 from foamrbc import remesh as remesh_module
 from foamrbc.case import make_case
 from foamrbc.cli import main
-from foamrbc.foam import build
+from foamrbc.foam import build, run_program
+from foamrbc.foam.build import built_env
 from foamrbc.foam.fields import read_internal_field
 from foamrbc.mesh.measure import cell_volumes, read_points, read_polymesh
 from foamrbc.remesh import remesh
@@ -140,15 +142,23 @@ def test_remesh_conserves_each_red_cells_o2_and_heme(species_run, tmp_path, monk
 
 
 def test_species_run_through_a_forced_remesh_continues(tmp_path):
-    """The smoke species run asked to remesh after two steps (a non-orthogonality limit just above
-    the 34.154 deg after step 1, passed at step 2's 34.159; the new mesh has 31.5) goes on to the end on the new mesh; its
-    O2 balance since the start (rbcFoam's own, kept across the remesh) still closes, and its SO2
-    and PO2 stay those of the same run without a remesh to within the mesh change."""
+    """The smoke species run stopped after two steps, remeshed there (as `foamrbc run` does when
+    rbcFoam asks for it), and run on to four by `foamrbc run` goes on to the end on the new mesh;
+    its O2 balance since the start (rbcFoam's own, kept across the remesh) still closes, and its SO2
+    and PO2 stay those of the same run without a remesh to within the mesh change. (The remesh is
+    forced directly: a quality limit tuned to trip once between two steps breaks whenever the
+    mesh motion changes.)"""
     build(progress=lambda *_: None)
     steps = 4
     plain = species_smoke_case(tmp_path / "plain", steps)
-    remeshed = species_smoke_case(tmp_path / "remeshed", steps, max_non_orthogonality_deg=34.157)
+    remeshed = species_smoke_case(tmp_path / "remeshed", steps)
     assert main(["run", str(plain)]) == 0
+    control = remeshed / "system" / "controlDict"
+    full = control.read_text()
+    control.write_text(re.sub(r"\nendTime\s+[^;]+;", f"\nendTime {2 * STEP:g};", full))
+    run_program("rbcFoam", remeshed, env=built_env())
+    control.write_text(full)
+    remesh(remeshed, load_scene(remeshed / "scene.yaml"), f"{2 * STEP:g}", "forced by the test")
     assert main(["run", str(remeshed)]) == 0
     with open(remeshed / "postProcessing" / "rbcFoam" / "remeshes.csv") as f:
         assert len(f.read().splitlines()) - 1 == 1
