@@ -66,14 +66,14 @@ def test_damping_removes_a_spike_the_stress_does_not_see(tmp_path):
     free = _hourglass_series(tmp_path, 0.0, spike)
     smooth = _hourglass_series(tmp_path, 0.5, 0.0)
     assert len(damped) == len(free) == STEPS
-    # the same spike seen at the first step: its hourglass part, ~a fifth of it (the rest is strain
-    # that F sees)
-    assert damped[0] == pytest.approx(free[0], rel=0.05) and damped[0] > 0.1 * spike
-    # undamped, the stress leaves nearly all of it (measured: 93 % after 6 steps); damped it falls
-    # every step (the node's move also shifts its cells' fits, so omega = 0.5 removes ~25-30 % of
-    # the mismatch per step, not half: measured 4.46 -> 1.10 nm in 6 steps)
+    # the same spike seen at the first step: the part of its cells' mismatch that differs from its
+    # neighbours' (measured 6.8 nm of the 20 nm; the rest is strain F sees, or smooth)
+    assert damped[0] == pytest.approx(free[0], rel=0.05) and damped[0] > 0.2 * spike
+    # undamped, the stress leaves nearly all of it (measured: 95 % after 6 steps); damped it falls
+    # every step, down to the level of the deforming cell's own (measured 6.8 -> 3.1 -> 1.9 -> 1.3
+    # -> 1.0 -> 0.97 nm; the smooth cell reaches 0.85 nm by step 6)
     assert free[-1] > 0.8 * free[0]
-    assert np.all(damped[1:] < 0.85 * damped[:-1]) and damped[-1] < 0.35 * damped[0]
-    # the smooth cell's mismatch (a curved membrane on a non-uniform grid, measured 0.23 nm at the
-    # first step) is small beside the spike's
+    assert np.all(np.diff(damped) < 0) and damped[-1] < 0.25 * damped[0]
+    # the smooth cell's (a curved membrane on a non-uniform grid, measured 0.33 nm at the first
+    # step) is small beside the spike's
     assert smooth[0] < 0.1 * damped[0]

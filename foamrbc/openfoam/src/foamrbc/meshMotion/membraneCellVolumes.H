@@ -62,6 +62,8 @@ public:
         const pointField& initialPoints
     );
 
+    const fvMesh& mesh() const { return mesh_; }
+
     //- Ordered points of each membrane cell's front wedge face
     const List<labelList>& polygons() const { return polygons_; }
 

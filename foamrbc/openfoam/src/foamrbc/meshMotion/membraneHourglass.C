@@ -74,20 +74,46 @@ Foam::scalar Foam::membraneHourglass::apply
     }
 
     const scalar rTol = 1e-9*mag(max(x) - min(x));
-    scalar worst = 0;
+    vector2DField mismatch(x.size(), Zero);
     forAll(count, p)
     {
         if (!count[p]) continue;
         const vector2D m(membraneMeshMotion::meridian(x[p]));
-        vector2D mismatch(predicted[p]/count[p] - m);
-        if (m.y() < rTol) mismatch.y() = 0;     // axis points stay on the axis
-        worst = max(worst, mag(mismatch));
+        mismatch[p] = predicted[p]/count[p] - m;
+        if (m.y() < rTol) mismatch[p].y() = 0;  // axis points stay on the axis
+    }
+
+    // Only the part of the mismatch that varies from point to point: where
+    // the membrane bends on a graded or curved grid the cell maps disagree
+    // smoothly along it (a real shape, ~8 nm at the parachute's rim), and
+    // damping that flattened the rim (L/D +1.4 % at omega 0.5); a spike is
+    // its own neighbours' opposite
+    const labelListList& pointPoints = cells_.mesh().pointPoints();
+    scalar worst = 0;
+    pointField moved(x);
+    forAll(count, p)
+    {
+        if (!count[p]) continue;
+        vector2D neighbours(Zero);
+        label n = 0;
+        for (const label q : pointPoints[p])
+        {
+            if (count[q])
+            {
+                neighbours += mismatch[q];
+                ++n;
+            }
+        }
+        vector2D rough(n ? mismatch[p] - neighbours/n : mismatch[p]);
+        if (membraneMeshMotion::meridian(x[p]).y() < rTol) rough.y() = 0;   // on the axis
+        worst = max(worst, mag(rough));
         if (active())
         {
-            const vector2D moved(m + omega_*mismatch);
-            x[p] = motion.onWedge(p, moved.x(), moved.y());
+            const vector2D m(membraneMeshMotion::meridian(x[p]) + omega_*rough);
+            moved[p] = motion.onWedge(p, m.x(), m.y());
         }
     }
+    x = moved;
     if (active()) cells_.alignTwins(x, motion);
     return worst;
 }
