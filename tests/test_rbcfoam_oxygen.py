@@ -25,7 +25,10 @@ from foamrbc.case import make_case
 from foamrbc.chemistry import load_mechanism
 from foamrbc.chemistry.mwc_equilibrium import equilibrium_hemoglobin_molm3
 from foamrbc.chemistry.scipy_model import MassActionModel, integrate
-from foamrbc.scene import load_scene
+from foamrbc.foam.fields import read_internal_field
+from foamrbc.mesh.measure import cell_volumes, faces_between, read_points, read_polymesh
+from foamrbc.scene import load_scene, resolve
+from foamrbc.species_case import mechanism_for
 from foamrbc.verification.oxygen import (
     LayeredSphere,
     make_diffusion_sphere_case,
@@ -137,6 +140,61 @@ def test_smoke_with_species_runs_and_balances_o2(tmp_path):
     # starting state: PO2 40 mmHg, Hb at equilibrium with it (SO2 ~ 0.75, parameters.md)
     assert 0.74 < s["so2_0"][0] < 0.76
     assert abs(s["po2_Pa_0"][0] / 133.322387415 - 40) < 0.5
+
+
+def test_uniform_species_stay_uniform_on_the_moving_mesh(tmp_path):
+    """Smoke scene, wall impermeable, Hb at equilibrium with the uniform PO2: the exact answer is
+    uniform O2 and hemoglobin at every time, while the flow moves and deforms the cell. The
+    membrane-cytosol faces do not move with the fluid flux (interpolated point velocities, volume
+    projection, dilation: the cells along the membrane change volume by up to 2.5 % per step
+    here), so Hb, which sees no flux through them, must attribute that volume change to the mesh.
+
+    Measured after 4 steps: tetramer spread 3e-15 (old code: 0.27, 5.03..6.46 mol/m^3 next to
+    the membrane), each species 8e-14, heme 3e-15, O2 1.2e-11 (the pressure solver's div(phi)
+    residual, ~7e-12 of a cell volume per step, accumulates in the conservative O2 equation).
+    Tolerances: far above these, far below any real drift; the linear solver stops at 1e-13."""
+    raw = load_scene("smoke")
+    base_dir = raw.pop("_base_dir", None)
+    step = 1e-4
+    raw["physics"] = {"species": True}
+    raw["oxygen"] = {"permeable_start_um": 500.0, "permeable_end_um": 600.0}  # beyond the window
+    raw["time"].update({"end_s": 4 * step, "dt_s": step, "max_dt_s": step, "adaptive": False,
+                        "write_interval_s": 4 * step})
+    scene = resolve(raw, base_dir=base_dir)
+    case = tmp_path / "uniform"
+    make_case(scene, case, progress=lambda *_: None)
+    s = _run(case)
+    # the per-cell Hb rescale conserves the O2 bound to Hb too (measured 1e-15)
+    assert np.abs(s["o2_balance_run"]).max() < 1e-12
+
+    mesh = read_polymesh(case / "constant" / "polyMesh")
+    v0 = cell_volumes(mesh)
+    last = max((d for d in case.iterdir() if (d / "H0_T").is_file()), key=lambda d: float(d.name))
+    assert float(last.name) == pytest.approx(4 * step)
+    mesh.points = read_points(last / "polyMesh" / "points")
+    v = cell_volumes(mesh)
+    hb = mechanism_for(scene).hemoglobin_species
+    fields = {sp.name: read_internal_field(last / sp.name, n_cells=mesh.n_cells) for sp in hb}
+    a = read_internal_field(last / "a", n_cells=mesh.n_cells)
+    tetramer = sum(fields.values())
+    cytosol = mesh.cell_zones["cytosol_0"]
+    touching = faces_between(mesh, "membrane_0", "cytosol_0")
+    edge = np.intersect1d(np.concatenate([mesh.owner[touching], mesh.neighbour[touching]]), cytosol)
+
+    def spread(x):
+        return (x.max() - x.min()) / x.mean()
+
+    # the case does what it is for: the cells along the membrane changed volume
+    assert np.abs(v[edge] / v0[edge] - 1).max() > 1e-2
+    assert spread(tetramer[edge]) < 1e-10
+    assert spread(tetramer[cytosol]) < 1e-10
+    assert max(spread(f[cytosol]) for f in fields.values()) < 1e-10
+    assert spread(a) < 1e-9
+    # no Hb outside the cytosol; heme conserved (the tetramer of the initial state)
+    outside = np.setdiff1d(np.arange(mesh.n_cells), cytosol)
+    assert all((f[outside] == 0).all() for f in fields.values())
+    tetramer0 = scene["oxygen"]["hemoglobin_tetramer_mM"]
+    assert abs((tetramer * v)[cytosol].sum() / (tetramer0 * v0[cytosol].sum()) - 1) < 1e-12
 
 
 def _zero_d(tmp_path, chemistry, dt, end):

@@ -5,6 +5,8 @@
 #include "fvc.H"
 #include "fvMatrices.H"
 #include "polyPatch.H"
+#include "laplacianScheme.H"
+#include "IStringStream.H"
 
 // * * * * * * * * * * * * * * * Local helpers * * * * * * * * * * * * * * * //
 
@@ -114,6 +116,7 @@ Foam::redCellSpecies::redCellSpecies
         )
     ),
     content_(0), wallInflowRate_(0), outflowRate_(0), stepResidual_(0), totalResidual_(0),
+    hbRescale_(0),
     nOdeCalls_(0)
 {
     // Wedge: full revolution over wedge angle, as redCellMeasures
@@ -329,6 +332,18 @@ Foam::scalar Foam::redCellSpecies::o2Content(const scalarField& V) const
 }
 
 
+Foam::scalarList Foam::redCellSpecies::cytosolAmounts
+(
+    const scalarField& h,
+    const scalarField& V
+) const
+{
+    scalarList amount(solid_.nRedCells(), Zero);
+    for (const label c : cytosolCells_) amount[cytosolOf_[c]] += h[c]*V[c];
+    return amount;
+}
+
+
 Foam::tmp<Foam::surfaceScalarField> Foam::redCellSpecies::o2Diffusivity() const
 {
     scalarField D(mesh_.nCells(), Dplasma_);
@@ -410,6 +425,70 @@ Foam::tmp<Foam::surfaceScalarField> Foam::redCellSpecies::hemoglobinFlux
         if (k >= 0 && cytosolOf_[nei[i]] == k) f[i] = phi[i];
     }
     return tf;
+}
+
+
+Foam::tmp<Foam::surfaceScalarField> Foam::redCellSpecies::hemoglobinNonOrthCorrection
+(
+    const surfaceScalarField& DHb,
+    const volScalarField& h
+) const
+{
+    // The cell gradient (Gauss, linear) with the membrane as a wall of zero
+    // normal gradient: on a face that is not inside one cytosol the face
+    // value is the cell's own. The standard gradient would interpolate
+    // between h in the cytosol and h = 0 in the membrane cells, so the cells
+    // along the membrane would see a gradient ~ h/(2 dx) in a uniform field
+    // and the correction would move Hb along the membrane (measured: tetramer
+    // 5.2 -> 5.14..5.69 mol/m^3 in one smoke step).
+    const labelUList& own = mesh_.owner();
+    const labelUList& nei = mesh_.neighbour();
+    const vectorField& Sf = mesh_.Sf().primitiveField();
+    const scalarField& w = mesh_.weights().primitiveField();
+    vectorField grad(mesh_.nCells(), Zero);
+    forAll(nei, f)
+    {
+        if (DHb[f] > 0)
+        {
+            const scalar hf = w[f]*h[own[f]] + (1 - w[f])*h[nei[f]];
+            grad[own[f]] += Sf[f]*hf;
+            grad[nei[f]] -= Sf[f]*hf;
+        }
+        else
+        {
+            grad[own[f]] += Sf[f]*h[own[f]];
+            grad[nei[f]] -= Sf[f]*h[nei[f]];
+        }
+    }
+    forAll(mesh_.boundary(), patchi)
+    {
+        const fvPatch& pp = mesh_.boundary()[patchi];
+        const labelUList& fc = pp.faceCells();
+        const vectorField& pSf = pp.Sf();
+        forAll(fc, i) grad[fc[i]] += pSf[i]*h[fc[i]];
+    }
+    grad /= mesh_.V().field();
+
+    // As correctedSnGrad: D |S| k . (gradient interpolated to the face)
+    tmp<surfaceScalarField> tcorr
+    (
+        new surfaceScalarField
+        (
+            IOobject("nonOrthCorrHb", mesh_.time().timeName(), mesh_),
+            mesh_, dimensionedScalar("corr", dimMoles/dimTime, 0)
+        )
+    );
+    surfaceScalarField& corr = tcorr.ref();
+    const vectorField& k = mesh_.nonOrthCorrectionVectors().primitiveField();
+    const scalarField& magSf = mesh_.magSf().primitiveField();
+    forAll(nei, f)
+    {
+        if (DHb[f] > 0)
+        {
+            corr[f] = DHb[f]*magSf[f]*(k[f] & (w[f]*grad[own[f]] + (1 - w[f])*grad[nei[f]]));
+        }
+    }
+    return tcorr;
 }
 
 
@@ -626,22 +705,75 @@ void Foam::redCellSpecies::solve
     }
 
     // -- hemoglobin -----------------------------------------------------------
+    hbRescale_ = 0;
     if (hb_.size())
     {
         const surfaceScalarField DHb(hemoglobinDiffusivity());
         const surfaceScalarField phiHb(hemoglobinFlux(phiConvect));
+
+        // Space-conservation defect of the Hb fluxes, per cell [m^3/s]:
+        //     (V - V0)/dt + sum_f phiHb_f
+        // Over all faces the relative flux closes it (div phi = 0), but Hb
+        // sees no flux through the membrane-cytosol faces, and these faces
+        // do not move with the fluid flux (membrane points move with
+        // interpolated velocities, then the membrane-cell volume projection
+        // and the whole-cell dilation move them again): up to ~1.5 % of a
+        // cell's volume per smoke step. The cytosol is incompressible and
+        // the membrane impermeable to Hb, so this volume change is the
+        // mesh's, not the material's: subtracting h_P times the defect turns
+        // the equation into the non-conservative form
+        //     V0 (h - h0)/dt + sum_f phiHb_f (h_f - h_P) - diffusion = 0,
+        // (ddt(h) + u_rel . grad h), under which a uniform h stays uniform
+        // whatever the mesh does.
+        scalarField defect((V - V0)/dt);
+        {
+            const labelUList& own = mesh_.owner();
+            const labelUList& nei = mesh_.neighbour();
+            forAll(nei, f)
+            {
+                defect[own[f]] += phiHb[f];
+                defect[nei[f]] -= phiHb[f];
+            }
+        }
+
+        // Uncorrected Laplacian plus the non-orthogonal correction with a
+        // gradient that respects the membrane (hemoglobinNonOrthCorrection):
+        // the scheme is fixed here, not read from fvSchemes
+        IStringStream schemeSpec("Gauss linear uncorrected");
+        tmp<fv::laplacianScheme<scalar, scalar>> laplacianHb
+        (
+            fv::laplacianScheme<scalar, scalar>::New(mesh_, schemeSpec)
+        );
+
         forAll(hb_, i)
         {
             volScalarField& h = hb_[i];
             const scalarField h0(h.primitiveField());
+            const scalarList before(cytosolAmounts(h0, V0));
             fvScalarMatrix hEqn
             (
                 fvm::div(phiHb, h, "div(phiHb,Hb)")
-              - fvm::laplacian(DHb, h, "laplacian(DHb,Hb)")
+              - laplacianHb.ref().fvmLaplacian(DHb, h)
+              - fvc::div(hemoglobinNonOrthCorrection(DHb, h))
             );
-            hEqn.diag() += V/dt;
+            hEqn.diag() += V/dt - defect;
             hEqn.source() += h0*V0/dt;
             hEqn.solve(linearSolver_);
+
+            // The non-conservative form changes the amount of Hb in a cell by
+            // dt sum_c h_c defect_c: restore each species' amount per red cell
+            // (so heme and the O2 bound to Hb are conserved, and the O2
+            // balance is unaffected); a uniform factor keeps a uniform field
+            // uniform. Its size is logged.
+            const scalarList after(cytosolAmounts(h.primitiveField(), V));
+            forAll(after, k)
+            {
+                if (!(after[k] > 0)) continue;
+                const scalar factor = before[k]/after[k];
+                for (const label c : solid_.cytosolCells(k)) h[c] *= factor;
+                hbRescale_ = max(hbRescale_, mag(factor - 1));
+            }
+            h.correctBoundaryConditions();
         }
     }
 
@@ -668,6 +800,10 @@ void Foam::redCellSpecies::solve
     Info<< "    species: O2 content " << content_ << " mol, wall inflow " << wallInflowRate_
         << " mol/s, outflow " << outflowRate_ << " mol/s, balance residual "
         << stepResidual_ << " (step) " << totalResidual_ << " (run)";
+    if (hb_.size())
+    {
+        Info<< ", Hb rescale " << hbRescale_;
+    }
     if (solid_.nRedCells())
     {
         Info<< ", SO2 " << cellSO2_;

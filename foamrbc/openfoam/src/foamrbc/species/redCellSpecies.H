@@ -24,7 +24,16 @@ Description
        same for each hemoglobin species in the cytosol, with D_hemoglobin
        on faces between two cells of the same cytosol and nothing (no
        diffusion, no convection) through any other face: no Hb crosses the
-       membrane.
+       membrane. Two consequences are handled so that a uniform Hb field
+       stays uniform (docs/rbcFoam.md "Oxygen"): the membrane-cytosol faces
+       do not move exactly with the fluid, so the cytosol cells' volume
+       change is not matched by the Hb fluxes; Hb takes the non-conservative
+       form (minus h_P times that mismatch: the volume change is the mesh's)
+       and each species is rescaled per red cell to its amount before the
+       step (conserving heme and bound O2; the factor is logged). And the
+       non-orthogonal correction of the Hb Laplacian uses a gradient with
+       zero normal gradient at the membrane, not one interpolated towards
+       the Hb-free membrane cells.
        Wall: the Robin flux h (beta P_A - a_wall), h = D_barrier/tau_ac, on
        the wall faces whose lab position x + wallLabOffset lies in the
        permeable stretch, eliminated exactly with the half-cell resistance:
@@ -124,6 +133,7 @@ private:
 
     // Results of the last step (for the CSV)
     scalar content_, wallInflowRate_, outflowRate_, stepResidual_, totalResidual_;
+    scalar hbRescale_;       // max |factor - 1| of the per-cell Hb rescale
     scalarList membraneFlux_, cellSO2_, cellPO2_;
     label nOdeCalls_;
 
@@ -145,6 +155,17 @@ private:
 
     //- The flux restricted to faces inside one cytosol
     tmp<surfaceScalarField> hemoglobinFlux(const surfaceScalarField& phi) const;
+
+    //- Non-orthogonal correction flux of the Hb Laplacian, with the gradient
+    //  of h taken as zero-normal-gradient at the membrane
+    tmp<surfaceScalarField> hemoglobinNonOrthCorrection
+    (
+        const surfaceScalarField& DHb,
+        const volScalarField& h
+    ) const;
+
+    //- Amount of h in each red cell's cytosol with cell volumes V
+    scalarList cytosolAmounts(const scalarField& h, const scalarField& V) const;
 
     //- Reaction sub-step over dt
     void react(const scalar dt);
