@@ -56,6 +56,10 @@ def test_units_come_from_the_names():
     assert units_of("max_non_orthogonality_deg") == "deg"
     assert units_of("max_skewness") == "1"
     assert units_of("aspect_ratio") == "1"
+    assert units_of("o2_wall_inflow_mol_s") == "mol s^-1"
+    assert units_of("o2_content_mol") == "mol"
+    assert units_of("po2_Pa") == "Pa"
+    assert units_of("so2") == "1"
     assert split_column("velocity_x_m_s_12") == ("velocity_x_m_s", 12)
     assert split_column("wall_time_s") == ("wall_time_s", None)
 

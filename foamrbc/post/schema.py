@@ -28,6 +28,8 @@ PER_CELL = re.compile(r"^(?P<name>.+)_(?P<cell>\d+)$")
 #: suffix -> unit, longest first (``_m3_s`` before ``_s``)
 _UNIT_SUFFIXES = [
     ("_Pa_s_m3", "Pa s m^-3"),
+    ("_mol_s", "mol s^-1"),
+    ("_mol", "mol"),
     ("_m3_s", "m^3 s^-1"),
     ("_m_s", "m s^-1"),
     ("_m3", "m^3"),
@@ -66,7 +68,14 @@ DESCRIPTIONS = {
     "aspect_ratio": "L/D",
     "volume_m3": "volume of membrane_k + cytosol_k (full revolution)",
     "area_m2": "outer membrane area (full revolution)",
-    "oxygen_saturation": "SO2: volume-averaged hemoglobin oxygen saturation of the cytosol",
+    "o2_content_mol": "free + bound O2 in the whole mesh after the step",
+    "o2_wall_inflow_mol_s": "O2 entering through the permeable stretch of the wall, this step",
+    "o2_outflow_mol_s": "net O2 transported out through every other patch, this step",
+    "o2_balance_step": "(content - content before the step - dt (inflow - outflow)) / content",
+    "o2_balance_run": "the O2 balance residual since the start of the run",
+    "so2": "SO2: volume mean over cytosol_k of the local saturation sum(i h_i) / (4 sum(h_i))",
+    "po2_Pa": "volume mean over cytosol_k of PO2 = a/beta",
+    "o2_membrane_flux_mol_s": "O2 transported into red cell k through its outer membrane surface, this step",
 }
 
 
