@@ -188,7 +188,16 @@ def test_report_of_synthetic_steps_builds(case):
                                                "aspect_ratio_vs_position", "resistance_vs_position",
                                                "mesh_quality_vs_position", "volume_area_drift")} <= set(sources)
     assert any(s.startswith("renders/smoke/cells_3d_") for s in sources)
-    assert "no oxygen in this case" in index.read_text()
+    assert_no_oxygen_section(index, sources)
+
+
+def assert_no_oxygen_section(index: Path, sources: list[str]) -> None:
+    """A case without species: the note says so, and there is no oxygen figure, render or heading."""
+    page = index.read_text()
+    assert "no oxygen in this case" in page
+    assert "<h2>Oxygen</h2>" not in page
+    assert not any("so2" in s or "po2" in s for s in sources)
+    assert not (index.parent / "figures" / "so2_vs_position.png").exists()
 
 
 needs_openfoam = pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")
@@ -222,7 +231,161 @@ def test_smoke_report_builds_headless(smoke_run):
     for stem in ("slice_pressure", "slice_velocity", "cells_3d"):
         assert any(s.startswith(f"renders/smoke/{stem}_") for s in sources), stem
     assert "render failed" not in index.read_text()
+    assert_no_oxygen_section(index, sources)
     res = load(smoke_run)
     assert res.n_steps == 20 and res.run_status["state"] == "finished"
     assert [p.source for p in res.profiles] == ["0", "1e-05", "2e-05", "3e-05", "4e-05"]
     assert_velocity_figure_shows_the_stored_numbers(smoke_run)
+
+
+# -- oxygen: a species run ---------------------------------------------------------------------------
+
+SPECIES_STEPS = 3
+
+
+@pytest.fixture(scope="module")
+def species_run(tmp_path_factory) -> Path:
+    """The smoke scene with species on, the whole window permeable, three steps of rbcFoam, each written."""
+    from foamrbc.foam import build, run_program
+    from foamrbc.foam.build import built_env
+    from test_remesh_species import species_smoke_case
+
+    build(progress=lambda *a: None)
+    case = species_smoke_case(tmp_path_factory.mktemp("species") / "smoke-o2", SPECIES_STEPS)
+    run_program("rbcFoam", case, env=built_env())
+    return case
+
+
+def raw_internal_field(path: Path) -> np.ndarray:
+    """The values of a nonuniform scalar internalField, read without foamrbc's reader."""
+    lines = path.read_text().splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("internalField"))
+    n = int(lines[start + 1])
+    assert lines[start + 2] == "("
+    return np.array([float(v) for v in lines[start + 3 : start + 3 + n]])
+
+
+def last_written(case: Path) -> Path:
+    return max((d for d in case.iterdir() if (d / "a").is_file()), key=lambda d: float(d.name))
+
+
+@pytest.mark.openfoam
+@pytest.mark.build
+@needs_openfoam
+def test_so2_and_po2_from_the_species_are_rbcfoams(species_run):
+    """SO₂ computed by the report from the hemoglobin fields, against the same formula applied by
+    hand to the raw files (the O₂ count read from each species' name), against rbcFoam's own SO2
+    field, and its cytosol volume mean against the so2_0 column; PO₂ against rbcFoam's PO2."""
+    from foamrbc.foam.fields import read_internal_field
+    from foamrbc.mesh.measure import cell_volumes
+    from foamrbc.post import oxygen
+
+    time_dir = last_written(species_run)
+    assert float(time_dir.name) == pytest.approx(SPECIES_STEPS * 1e-4)
+    mesh = mesh_at(species_run, time_dir)
+    sync_from_steps_csv(species_run)
+    mech = oxygen.case_mechanism(load(species_run))
+    so2 = oxygen.hemoglobin_saturation(oxygen.read_species_fields(time_dir, mech, mesh.n_cells), mech)
+
+    cytosol = np.asarray(mesh.cell_zones["cytosol_0"])
+    cell = int(cytosol[np.nanargmin(so2[cytosol])])  # the least saturated cytosol cell
+    bound = sites = 0.0
+    for path in time_dir.glob("H[0-9]_[TR]"):
+        h = raw_internal_field(path)[cell]
+        bound += int(path.name[1]) * h
+        sites += 4 * h
+    assert len(list(time_dir.glob("H[0-9]_[TR]"))) == 10
+    assert so2[cell] == pytest.approx(bound / sites, rel=1e-14)
+    assert 0.7 < so2[cell] < 0.8  # about the initial 0.753, not an empty or wrong field
+
+    solver_so2 = read_internal_field(time_dir / "SO2", mesh.n_cells)
+    np.testing.assert_allclose(so2[cytosol], solver_so2[cytosol], rtol=1e-12)
+    assert np.isnan(np.delete(so2, cytosol)).all()  # no hemoglobin outside the cytosol
+
+    volumes = cell_volumes(mesh)[cytosol]
+    steps = read_steps_csv_columns(species_run)
+    step = int(np.argmin(np.abs(steps["time_s"] - float(time_dir.name))))
+    assert (so2[cytosol] * volumes).sum() / volumes.sum() == pytest.approx(steps["so2_0"][step], rel=1e-10)
+
+    a = raw_internal_field(time_dir / "a")
+    np.testing.assert_allclose(oxygen.partial_pressure_Pa(a, mech), read_internal_field(time_dir / "PO2"),
+                               rtol=1e-12)
+
+
+def read_steps_csv_columns(case: Path) -> dict[str, np.ndarray]:
+    from foamrbc.post.steps_csv import read_steps_csv, steps_csv_path
+
+    header, rows = read_steps_csv(steps_csv_path(case))
+    return dict(zip(header, np.array(rows).T))
+
+
+@pytest.mark.openfoam
+@pytest.mark.build
+@needs_openfoam
+def test_plasma_gradient_is_exact_for_a_linear_field(species_run):
+    """The arrows' ∇a: least squares over the plasma's own neighbours reproduces a linear field's
+    gradient on the real (moved) mesh; with a uniform a only the convection relative to the cell is left."""
+    from foamrbc.post import oxygen
+
+    mesh = mesh_at(species_run, last_written(species_run))
+    owners, centres = oxygen.front_face_centres(mesh)
+    centre_of = np.zeros((mesh.n_cells, 2))
+    centre_of[owners] = centres
+    plasma = np.asarray(mesh.cell_zones["plasma"])
+    linear = 3e5 * centre_of[:, 0] - 7e5 * centre_of[:, 1] + 0.05
+    pairs = oxygen._internal_pairs_within(mesh, plasma)
+    gradient = oxygen.least_squares_gradient(linear, centre_of, pairs)[plasma]
+    assert np.isfinite(gradient).all()
+    np.testing.assert_allclose(gradient, np.tile([3e5, -7e5], (len(plasma), 1)), rtol=1e-8)
+
+    velocity = np.zeros((mesh.n_cells, 3))
+    velocity[:, 0], velocity[:, 1] = 2e-3, 1e-4
+    flux = oxygen.plasma_o2_flux(mesh, np.full(mesh.n_cells, 0.05), velocity, 2e-9, frame_velocity_m_s=1.5e-3)
+    assert len(flux.flux_xr) == len(plasma)
+    np.testing.assert_allclose(flux.flux_xr, np.tile([0.05 * 0.5e-3, 0.05 * 1e-4], (len(plasma), 1)), rtol=1e-9)
+
+
+@pytest.mark.openfoam
+@pytest.mark.build
+@needs_openfoam
+def test_species_report_has_the_so2_figure_and_oxygen_renders(species_run, tmp_path):
+    """Two species cases on one SO₂ figure (one line each, the stored numbers), and SO₂ and PO₂
+    renders with flux arrows for each; the flow part of the report as before."""
+    other = tmp_path / "smoke-o2-again"
+    shutil.copytree(species_run, other, ignore=shutil.ignore_patterns("report", "results.h5*", ".results.h5.lock"))
+    index = write_report([species_run, other], tmp_path / "report")
+    sources = assert_report_images_ok(index)
+    page = index.read_text()
+    assert "<h2>Oxygen</h2>" in page and "render failed" not in page
+    assert "figures/so2_vs_position.png" in sources
+    for label in ("smoke-o2", "smoke-o2-again"):
+        for stem in ("slice_so2_0", "slice_po2_0", "slice_pressure_0", "cells_3d_0"):
+            assert f"renders/{label}/{stem}.png" in sources, (label, stem)
+    # only the last written time by default
+    assert not any("slice_so2_1" in s for s in sources)
+
+    series = [plots.CaseSeries(c.name, load(c), derive(load(c))) for c in (species_run, other)]
+    fig = plots.figure_so2_vs_position(series)
+    lines = lines_by_gid(fig)
+    with h5py.File(species_run / "results.h5", "r") as f:
+        n = f["steps"].attrs["n_steps"]
+        so2 = f["steps/cells/so2"][:n, 0]
+        m_c = f["steps/camera_position_m"][:n]
+    assert n == SPECIES_STEPS
+    for label in ("smoke-o2", "smoke-o2-again"):
+        line = lines[f"{label}|so2|cell0"]
+        assert line.get_label() == label
+        np.testing.assert_allclose(line.get_xdata() / plots.TO_UM, m_c, rtol=1e-14)
+        np.testing.assert_allclose(line.get_ydata() / plots.TO_PERCENT, so2, rtol=1e-14)
+    legend = [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
+    assert "permeable wall -20–20 µm" in legend
+
+
+def test_middle_cell_is_the_median_position_not_the_median_index(case):
+    from foamrbc.post.oxygen import middle_cell
+    from foamrbc.post.results import ResultsWriter
+
+    with ResultsWriter(case, versions={}) as w:  # the indices are not in axial order
+        w.append_steps([{"time_s": 1e-4, "centroid_x_m_0": 30e-6, "centroid_x_m_1": -30e-6, "centroid_x_m_2": 1e-6,
+                         "centroid_x_m_3": 60e-6}])
+    assert middle_cell(load(case)) == 2  # four cells: the upstream one of the two in the middle

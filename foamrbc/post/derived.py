@@ -51,7 +51,7 @@ class Derived:
     max_skewness: np.ndarray  # (N,)
     volume_drift: np.ndarray  # (N, K) V/V(first step) − 1
     area_drift: np.ndarray  # (N, K) A/A(first step) − 1
-    oxygen_saturation: np.ndarray | None  # (N, K) when the case has oxygen
+    oxygen_saturation: np.ndarray | None  # (N, K) volume-mean SO₂ of each cytosol (so2_k), species runs only
 
 
 def camera_motion(results: Results) -> tuple[np.ndarray | None, np.ndarray | None]:
@@ -138,5 +138,5 @@ def derive(results: Results) -> Derived:
         max_skewness=steps["max_skewness"],
         volume_drift=_drift(cells["volume_m3"]),
         area_drift=_drift(cells["area_m2"]),
-        oxygen_saturation=cells.get("oxygen_saturation"),
+        oxygen_saturation=cells.get("so2"),
     )

@@ -18,6 +18,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from .derived import Derived, local_radius
+from .oxygen import middle_cell
 from .reader import Results
 
 #: SI value x factor = plotted value
@@ -250,19 +251,53 @@ def figure_solver_steps(cases: list[CaseSeries]) -> Figure:
     return _finish(fig, [outer, dt], "Solver: outer iterations and time step")
 
 
-def figure_oxygen_saturation_vs_position(cases: list[CaseSeries]) -> Figure:
+def permeable_stretch_m(scene: dict) -> tuple[float, float] | None:
+    """Lab-frame [start, end] [m] of the wall that lets O₂ in, for a scene with species; else None."""
+    if not (scene.get("physics") or {}).get("species"):
+        return None
+    oxygen = scene.get("oxygen") or {}
+    if oxygen.get("permeable_start_um") is None or oxygen.get("permeable_end_um") is None:
+        return None
+    return oxygen["permeable_start_um"] * 1e-6, oxygen["permeable_end_um"] * 1e-6
+
+
+def _shade_permeable_stretches(ax, cases: list[CaseSeries]) -> None:
+    """Shade each scene's permeable stretch, clipped to the positions shown: a stretch far longer
+    than the run (the whole structure against a few steps) would otherwise squash the curves."""
+    lo, hi = ax.get_xlim()
+    stretches = {}
+    for c in cases:
+        stretch = permeable_stretch_m(c.results.scene)
+        if stretch is not None:
+            stretches.setdefault(stretch, []).append(c.label)
+    for j, ((start, end), labels) in enumerate(sorted(stretches.items())):
+        shown = max(lo, start * TO_UM), min(hi, end * TO_UM)
+        whose = "" if len(stretches) == 1 else f" ({', '.join(labels)})"
+        label = f"permeable wall {start * TO_UM:g}–{end * TO_UM:g} µm{whose}"
+        if shown[0] < shown[1]:
+            ax.axvspan(*shown, color=f"C{(j + 7) % 10}", alpha=0.12, lw=0, label=label)
+        else:
+            ax.plot([], [], " ", label=f"{label}: not in the range shown")
+    ax.set_xlim(lo, hi)
+
+
+def figure_so2_vs_position(cases: list[CaseSeries]) -> Figure:
+    """Volume-mean SO₂ of each case's middle red cell against the cells' mean position (the seed's SO₂ figure)."""
     fig, (ax,) = _new_figure()
+    with_oxygen = [c for c in cases if c.derived.oxygen_saturation is not None]
     for i, c in enumerate(cases):
-        d = c.derived
-        if d.oxygen_saturation is None:
+        if c.derived.oxygen_saturation is None:
             continue
-        for k in range(c.results.n_cells):
-            (line,) = ax.plot(d.cell_position_m[:, k] * TO_UM, d.oxygen_saturation[:, k] * TO_PERCENT, _style(k),
-                              color=_colour(i), label=_cell_label(c, k), **_marker(len(d.time_s)))
-            line.set_gid(f"{c.label}|oxygen_saturation|cell{k}")
-    ax.set_xlabel("cell centroid x [µm]")
-    ax.set_ylabel("SO₂ [%]")
-    return _finish(fig, [ax], "Hemoglobin oxygen saturation against position")
+        k = middle_cell(c.results)
+        x = c.derived.reference_position_m * TO_UM
+        (line,) = ax.plot(x, c.derived.oxygen_saturation[:, k] * TO_PERCENT, color=_colour(i), label=c.label,
+                          **_marker(len(x)))
+        line.set_gid(f"{c.label}|so2|cell{k}")
+    _readable_span(ax)
+    _shade_permeable_stretches(ax, with_oxygen)
+    ax.set_xlabel(_position_label(with_oxygen))
+    ax.set_ylabel("SO₂ of the middle red cell [%]")
+    return _finish(fig, [ax], "Hemoglobin O₂ saturation against position")
 
 
 @dataclass(frozen=True)
@@ -287,8 +322,14 @@ FIGURES = [
     FigureSpec("volume_area_drift", "Drift of cell volume and outer membrane area from the first recorded step "
                "(the cytosol and the membrane are incompressible: ideally zero).", figure_volume_area_drift),
     FigureSpec("solver_steps", "Outer iterations and time step of each step.", figure_solver_steps),
-    FigureSpec("oxygen_saturation_vs_position", "SO₂ of each cell against position.",
-               figure_oxygen_saturation_vs_position, lambda cases: any(c.results.has_oxygen for c in cases)),
+]
+
+#: the report's oxygen section, made when at least one case has species
+OXYGEN_FIGURES = [
+    FigureSpec("so2_vs_position", "Volume-mean SO₂ over the cytosol of the middle red cell (rbcFoam's so2_k) "
+               "against the camera position m_c, or the mean cell centroid without a camera; one line per case. "
+               "Shaded: the wall's permeable stretch (oxygen.permeable_start_um … permeable_end_um), within the "
+               "positions shown.", figure_so2_vs_position),
 ]
 
 

@@ -55,7 +55,8 @@ class Results:
 
     @property
     def has_oxygen(self) -> bool:
-        return "oxygen_saturation" in self.cells
+        """A species run: rbcFoam wrote the cells' SO₂ (so2_k)."""
+        return "so2" in self.cells
 
     @property
     def has_camera(self) -> bool:

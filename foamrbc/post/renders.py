@@ -9,7 +9,8 @@ usual hardware window, still off-screen. A user's own
 
 The slice is the wedge's front plane unrolled into (x, r) and mirrored to −r,
 so it reads as a section through the capillary; the membrane's outer contour
-and the capillary wall are drawn over it. The 3D view revolves each cell's
+and the capillary wall are drawn over it, and optionally arrows (a vector field of the meridian
+plane, such as the O₂ flux); where its field is NaN a polygon is grey. The 3D view revolves each cell's
 outer contour about the axis, in :data:`MEMBRANE_RGB`, inside the back half of
 the capillary wall.
 """
@@ -31,6 +32,8 @@ from .case_mesh import front_faces, meridian_coordinates
 MEMBRANE_RGB = (200, 30, 45)
 WALL_RGB = (150, 170, 195)
 BACKGROUND = "white"
+#: where a slice's field is undefined (SO₂ outside the cytosol)
+NAN_COLOUR = "lightgrey"
 SLICE_WINDOW = (1400, 620)
 VIEW_WINDOW = (1200, 700)
 
@@ -79,21 +82,54 @@ class MeridianSlice:
         return mesh
 
 
-def meridian_slice(mesh: PolyMesh, time_dir: Path) -> MeridianSlice:
-    """The front plane of ``mesh`` with pressure [Pa] and velocity magnitude [m/s] read from ``time_dir``."""
+def meridian_section(mesh: PolyMesh, cell_fields: dict[str, np.ndarray]) -> MeridianSlice:
+    """The front plane of ``mesh`` carrying ``cell_fields`` (name -> one value per mesh cell)."""
     owners, polygons = front_faces(mesh)
     xr = meridian_coordinates(mesh.points)
     n_points = len(xr)
     upper = np.column_stack([xr, np.zeros(n_points)])
     lower = upper * np.array([1.0, -1.0, 1.0])
-    pressure = read_internal_field(time_dir / "p", mesh.n_cells)
-    velocity = read_internal_field(time_dir / "U", mesh.n_cells)
-    speed = np.linalg.norm(velocity, axis=1)
     # The mirrored polygons keep their orientation reversed so both halves face +z
     mirrored = [p[::-1] + n_points for p in polygons]
-    fields = {"pressure [Pa]": np.concatenate([pressure[owners]] * 2),
-              "velocity magnitude [m/s]": np.concatenate([speed[owners]] * 2)}
+    fields = {name: np.concatenate([values[owners]] * 2) for name, values in cell_fields.items()}
     return MeridianSlice(np.vstack([upper, lower]), list(polygons) + mirrored, fields)
+
+
+def meridian_slice(mesh: PolyMesh, time_dir: Path) -> MeridianSlice:
+    """The front plane of ``mesh`` with pressure [Pa] and velocity magnitude [m/s] read from ``time_dir``."""
+    pressure = read_internal_field(time_dir / "p", mesh.n_cells)
+    velocity = read_internal_field(time_dir / "U", mesh.n_cells)
+    return meridian_section(mesh, {"pressure [Pa]": pressure,
+                                   "velocity magnitude [m/s]": np.linalg.norm(velocity, axis=1)})
+
+
+@dataclass
+class Arrows:
+    """Vectors at points of the meridian plane, (x, r) both, SI; drawn on both halves of a slice."""
+
+    position_xr_m: np.ndarray  # (n, 2)
+    vector_xr: np.ndarray  # (n, 2), any unit
+    longest_m: float  # drawn length of the largest vector [m]; the others in proportion
+
+    def mirrored(self) -> "Arrows":
+        """Both halves: (x, r) and (x, −r), the radial component flipped with the half."""
+        flip = np.array([1.0, -1.0])
+        return Arrows(np.vstack([self.position_xr_m, self.position_xr_m * flip]),
+                      np.vstack([self.vector_xr, self.vector_xr * flip]), self.longest_m)
+
+
+def _arrow_glyphs(arrows: Arrows, scale: float):
+    import pyvista as pv
+
+    both = arrows.mirrored()
+    magnitude = np.linalg.norm(both.vector_xr, axis=1)
+    longest = arrows.longest_m * scale
+    # Above the slice by more than an arrow's thickness, so the slice hides no part of it
+    points = np.column_stack([both.position_xr_m * scale, np.full(len(magnitude), longest)])
+    cloud = pv.PolyData(points)
+    cloud["vector"] = np.column_stack([both.vector_xr, np.zeros(len(magnitude))])
+    return cloud.glyph(orient="vector", scale="vector", factor=longest / magnitude.max(),
+                       geom=pv.Arrow(tip_length=0.35, tip_radius=0.12, shaft_radius=0.04))
 
 
 def _polyline(xy: np.ndarray):
@@ -104,14 +140,16 @@ def _polyline(xy: np.ndarray):
 
 
 def render_meridian_slice(section: MeridianSlice, field: str, profiles: list[np.ndarray], out_png: Path,
-                          wall_xr: np.ndarray | None = None, title: str = "", cmap: str = "viridis") -> Path:
-    """PNG of the slice coloured by ``field`` with the membrane contours (black) and the wall (grey)."""
+                          wall_xr: np.ndarray | None = None, title: str = "", cmap: str = "viridis",
+                          arrows: Arrows | None = None, bar_format: str = "%.3g") -> Path:
+    """PNG of the slice coloured by ``field`` with the membrane contours (black), the wall (grey) and
+    optionally ``arrows`` (black). Polygons where the field is NaN are drawn in :data:`NAN_COLOUR`."""
     plotter = _plotter(SLICE_WINDOW)
     # Drawing coordinates in µm keep VTK's picking and clipping ranges well scaled
     poly = section.polydata().scale(1e6, inplace=False)
-    plotter.add_mesh(poly, scalars=field, cmap=cmap, show_edges=False, lighting=False,
+    plotter.add_mesh(poly, scalars=field, cmap=cmap, show_edges=False, lighting=False, nan_color=NAN_COLOUR,
                      scalar_bar_args={"title": field, "vertical": False, "position_x": 0.25, "position_y": 0.03,
-                                      "width": 0.5, "height": 0.08, "color": "black", "fmt": "%.3g"})
+                                      "width": 0.5, "height": 0.08, "color": "black", "fmt": bar_format})
     for xr in profiles:
         for sign in (1, -1):
             plotter.add_mesh(_polyline(xr * np.array([1e6, sign * 1e6])), color="black", line_width=3,
@@ -120,6 +158,8 @@ def render_meridian_slice(section: MeridianSlice, field: str, profiles: list[np.
         for sign in (1, -1):
             plotter.add_mesh(_polyline(wall_xr * np.array([1e6, sign * 1e6])), color="grey", line_width=2,
                              lighting=False)
+    if arrows is not None and len(arrows.vector_xr):
+        plotter.add_mesh(_arrow_glyphs(arrows, 1e6), color="black", lighting=False)
     if title:
         plotter.add_text(title, position="upper_left", font_size=11, color="black")
     _frame_xy(plotter, poly.bounds, SLICE_WINDOW, margin=1.15)

@@ -12,6 +12,12 @@ Layout of the output folder::
     index.html
     figures/<figure>.png
     renders/<case>/slice_pressure_<i>.png, slice_velocity_<i>.png, cells_3d_<i>.png
+    figures/so2_vs_position.png, renders/<case>/slice_so2_<i>.png, slice_po2_<i>.png   (species runs)
+
+A species run (rbcFoam wrote so2_k) adds an oxygen section: SO₂ of the middle red
+cell against position for all cases, and SO₂ and PO₂ around that cell with the O₂
+flux in the plasma (:mod:`foamrbc.post.oxygen`) at the last output time, or near
+the positions asked for.
 """
 
 from __future__ import annotations
@@ -27,7 +33,10 @@ import numpy as np
 
 from .. import __version__, layout
 from ..errors import FoamrbcError
-from . import plots, renders
+from ..chemistry.units import MMHG_PA
+from ..foam.fields import read_internal_field
+from ..mesh.measure import PolyMesh
+from . import oxygen, plots, renders
 from .case_mesh import mesh_at
 from .derived import derive, local_radius, window_bounds
 from .membrane_profile import outer_membrane_profiles
@@ -168,6 +177,105 @@ def render_case(results: Results, label: str, out_dir: Path, positions_m: list[f
     return out
 
 
+# -- oxygen ---------------------------------------------------------------------------
+
+#: arrows of O₂ flux across the height of an oxygen render (one per plasma cell is unreadable)
+ARROWS_ACROSS = 14
+
+
+def oxygen_profiles(results: Results, positions_m: list[float] | None) -> list[ProfileSet]:
+    """The output times of the oxygen renders: near the positions asked for, else the last one."""
+    if positions_m:
+        return chosen_profiles(results, positions_m)
+    written = [p for p in results.profiles if p.cells and p.source]
+    return written[-1:]
+
+
+def cell_view_range(results: Results, profile: ProfileSet, k: int) -> tuple[float, float]:
+    """Axial range [m] of an oxygen render: red cell k and one cell diameter either side, within the
+    range of the flow renders (the window)."""
+    contour = profile.cells[k]
+    diameter = 2 * contour[:, 1].max()
+    lo, hi = view_range(results, profile)
+    return max(lo, contour[:, 0].min() - diameter), min(hi, contour[:, 0].max() + diameter)
+
+
+def _on_a_grid(flux: oxygen.PlasmaFlux, x_range: tuple[float, float], spacing_m: float) -> oxygen.PlasmaFlux:
+    """The flux at one plasma cell per square of the grid, within the axial range."""
+    inside = (flux.position_xr_m[:, 0] >= x_range[0]) & (flux.position_xr_m[:, 0] <= x_range[1])
+    positions, vectors = flux.position_xr_m[inside], flux.flux_xr[inside]
+    _, first = np.unique(np.floor(positions / spacing_m), axis=0, return_index=True)
+    return oxygen.PlasmaFlux(positions[first], vectors[first])
+
+
+def flux_arrows(results: Results, mesh: PolyMesh, time_dir: Path, dissolved_o2: np.ndarray, k: int, time_s: float,
+                x_range: tuple[float, float]) -> tuple[renders.Arrows, str]:
+    """Arrows of the O₂ flux in the plasma, in the frame of red cell k, and the caption saying what they are."""
+    # The frame of the cell in view: what carries O₂ to it is the plasma's motion relative to it
+    u_cell = float(np.interp(time_s, results.time_s, results.cells["velocity_x_m_s"][:, k]))
+    velocity = read_internal_field(time_dir / "U", mesh.n_cells)
+    flux = oxygen.plasma_o2_flux(mesh, dissolved_o2, velocity, oxygen.plasma_diffusivity(results), u_cell)
+    spacing = 2 * local_radius(results.scene, np.array(x_range)).max() / ARROWS_ACROSS
+    shown = _on_a_grid(flux, x_range, spacing)
+    largest = float(np.linalg.norm(shown.flux_xr, axis=1).max()) if len(shown.flux_xr) else float("nan")
+    caption = (f"Arrows: O₂ flux in the plasma J = a (U − U_cell eₓ) − D_plasma ∇a (convection relative to red "
+               f"cell {k}, U_cell = {u_cell * 1e3:.3g} mm/s, plus diffusion; ∇a a least-squares gradient of the "
+               f"plasma cell values), at one plasma cell per {spacing * 1e6:.2g} µm square, length ∝ |J|, "
+               f"longest {largest:.3g} mol/(m² s).")
+    return renders.Arrows(shown.position_xr_m, shown.flux_xr, longest_m=0.9 * spacing), caption
+
+
+def render_oxygen(results: Results, label: str, out_dir: Path, positions_m: list[float] | None) -> CaseRenders:
+    """SO₂ and PO₂ on the meridian section around the middle red cell, with O₂ flux arrows in the plasma."""
+    out = CaseRenders(label)
+    mech = oxygen.case_mechanism(results)
+    k = oxygen.middle_cell(results)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    constant = None
+    for i, profile in enumerate(oxygen_profiles(results, positions_m)):
+        where = f"t = {profile.time_s * 1e3:.4g} ms, cells at x = {profile_position(profile) * 1e6:.2f} µm"
+        time_dir = results.case / profile.source
+        try:
+            if constant is None:
+                constant = mesh_at(results.case, None)
+            mesh = mesh_at(results.case, time_dir if profile.time_s > 0 else None, constant)
+            fields = oxygen.read_species_fields(time_dir, mech, mesh.n_cells)
+            if not (time_dir / "U").is_file():
+                raise FileNotFoundError(f"{time_dir}: no velocity U written")
+        except FileNotFoundError as exc:  # e.g. t = 0, where rbcFoam makes the initial state itself
+            out.notes.append(f"{where}: {exc}: no oxygen renders")
+            continue
+        try:
+            so2 = oxygen.hemoglobin_saturation(fields, mech)
+            po2_mmHg = oxygen.partial_pressure_Pa(fields[oxygen.DISSOLVED_O2_FIELD], mech) / MMHG_PA
+            x_range = cell_view_range(results, profile, k)
+            # ASCII names: VTK's font has no subscript two
+            section = renders.meridian_section(mesh, {"SO2 [-]": so2, "PO2 [mmHg]": po2_mmHg}).within(*x_range)
+            arrows, arrow_text = flux_arrows(results, mesh, time_dir, fields[oxygen.DISSOLVED_O2_FIELD], k,
+                                             profile.time_s, x_range)
+            outlines = outer_membrane_profiles(mesh)
+            wall = _wall(results, x_range)
+            so2_text = (f"SO₂ = Σ nᵢ hᵢ / ({oxygen.sites_per_tetramer(mech)} Σ hᵢ) per cytosol cell from the "
+                        "hemoglobin species (grey: no hemoglobin)")
+            # SO₂ spans a few tenths at most, a few 1e-4 in a short run: fixed decimals on its bar
+            for field_name, stem, cmap, bar_format, what in (
+                    ("SO2 [-]", "slice_so2", "plasma", "%.4f", so2_text),
+                    ("PO2 [mmHg]", "slice_po2", "viridis", "%.3g", "PO₂ = a/β from the dissolved O₂ a")):
+                png = out_dir / f"{stem}_{i}.png"
+                renders.render_meridian_slice(section, field_name, outlines, png, wall, cmap=cmap, arrows=arrows,
+                                              bar_format=bar_format,
+                                              title=f"{label}: {field_name} around red cell {k}, {where}")
+                out.images.append(Render(png, f"Meridian section around the middle red cell (cell {k}; {where}) "
+                                              f"coloured by {what}; black: outer membrane; grey line: capillary "
+                                              f"wall. {arrow_text}"))
+        except Exception as exc:  # a render failing must not lose the figures; say why on the page
+            out.notes.append(f"{where}: oxygen render failed: {type(exc).__name__}: {exc}")
+            print(f"foamrbc report: {label}: oxygen render at {where} failed: {exc}", file=sys.stderr)
+    if not out.images and not out.notes:
+        out.notes.append("no written time with membrane profiles: no oxygen renders")
+    return out
+
+
 # -- the page -------------------------------------------------------------------------
 
 
@@ -215,6 +323,24 @@ figcaption { font-size: 0.85em; color: #444; }
 """
 
 
+def _oxygen_section(series: list[plots.CaseSeries], out_dir: Path, positions_m: list[float] | None) -> list[str]:
+    """The SO₂ figure over all cases and the oxygen renders of each species case; nothing without species."""
+    if not any(c.results.has_oxygen for c in series):
+        return []
+    parts = ["<h2>Oxygen</h2>"]
+    for spec in plots.OXYGEN_FIGURES:
+        png = plots.save_figure(spec.make(series), out_dir / "figures" / f"{spec.name}.png")
+        parts.append(_image(png, out_dir, spec.caption))
+    for c in series:
+        if not c.results.has_oxygen:
+            continue
+        done = render_oxygen(c.results, c.label, out_dir / "renders" / _file_stem(c.label), positions_m)
+        parts.append(f"<h3>{html.escape(c.label)}: SO₂ and PO₂</h3>")
+        parts += [_image(im.path, out_dir, im.caption) for im in done.images]
+        parts += [f"<p class='note'>{html.escape(n)}</p>" for n in done.notes]
+    return parts
+
+
 def write_report(cases: list[Path], out_dir: Path | None = None, positions_m: list[float] | None = None) -> Path:
     """Write ``index.html`` with figures and renders of ``cases``; returns the path of index.html.
 
@@ -237,6 +363,8 @@ def write_report(cases: list[Path], out_dir: Path | None = None, positions_m: li
             continue
         png = plots.save_figure(spec.make(series), out_dir / "figures" / f"{spec.name}.png")
         figure_html.append(_image(png, out_dir, spec.caption))
+
+    oxygen_html = _oxygen_section(series, out_dir, positions_m)
 
     render_html = []
     for c in series:
@@ -264,6 +392,7 @@ Series from each case's <code>{RESULTS_FILE}</code> (layout: docs/results.md).</
 {''.join(figure_html)}
 <h2>Renders</h2>
 {''.join(render_html)}
+{''.join(oxygen_html)}
 </body></html>
 """
     index = out_dir / "index.html"
