@@ -190,7 +190,11 @@ def _remapped_species(scene: dict, now: Path, old: PolyMesh, points: np.ndarray,
                            f"{', '.join(missing)}; nothing was changed")
     texts = {name: (now / name).read_text() for name in names}
     values = {name: read_internal_field(now / name, n_cells=old.n_cells) for name in names}
-    return texts, remap_species(old, points, new, values)
+    try:
+        return texts, remap_species(old, points, new, values)
+    except ValueError as exc:  # a new cell the overlap cannot triangulate: nothing has been changed yet
+        raise FoamrbcError(f"cannot remesh {now.parent} at t = {now.name}: mapping the species failed: {exc}; "
+                           "everything computed so far is kept") from exc
 
 
 def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:

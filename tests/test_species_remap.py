@@ -3,13 +3,15 @@ on plain tubes whose answers are known; the remesh of a species run is in test_r
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 
 from foamrbc.geometry.capillary import ConstantProfile
 from foamrbc.mesh.measure import cell_volumes, read_polymesh
 from foamrbc.mesh.meridian import mesh_meridian
-from foamrbc.mesh.overlap import first_moment, meridian_polygons, triangle_overlap_moments
+from foamrbc.mesh.overlap import _triangles, first_moment, meridian_polygons, triangle_overlap_moments
 from foamrbc.mesh.polymesh import write_wedge_polymesh
 from foamrbc.species_remap import remap_species
 
@@ -57,3 +59,25 @@ def test_remap_onto_a_larger_region_fills_it_and_conserves_by_rescaling(tmp_path
     np.testing.assert_allclose(remap.values["a"], 2.0 * v_old.sum() / v_new.sum(), rtol=1e-13)
     assert remap.max_rescale == pytest.approx(1 - 10 / 11, rel=1e-3)
 
+
+
+def test_remap_from_a_mesh_with_a_folded_cell_skips_it_and_conserves(tmp_path):
+    # A remesh is often asked for because a cell folded: one old cell's meridian polygon turned
+    # inside out (a vertex pushed past the edge between its neighbours' neighbours: a bow-tie). It covers nothing; the new cells over
+    # it take their other overlaps' mean, and the per-zone correction keeps the content.
+    old, new = _tube(tmp_path, "old", 10, 0.5), _tube(tmp_path, "new", 10, 0.37)
+    points = old.points.copy()
+    polygons = meridian_polygons(old, points)
+    target = int(np.argmin([abs(p[:, 0].mean() - 105 * UM) + abs(p[:, 1].mean() - 1.5 * UM) for p in polygons]))
+    corner, after, before = polygons[target][0], polygons[target][1], polygons[target][3]
+    moved = np.flatnonzero(np.all(np.isclose(points[:, 0:1], corner[0], rtol=0, atol=1e-12), axis=1)
+                           & np.isclose(np.hypot(points[:, 1], points[:, 2]), corner[1], rtol=0, atol=1e-12))
+    beyond = corner + 0.5 * (after - corner) + 1.5 * (before - corner)  # its first edge crosses the third
+    points[moved, 0] = beyond[0]
+    points[moved, 1:] *= beyond[1] / corner[1]
+    with pytest.raises(ValueError, match="cannot be fanned"):  # folded indeed
+        _triangles([meridian_polygons(old, points)[target]])
+    remap = remap_species(old, points, new, {"a": np.full(old.n_cells, 2.0)})
+    v_old = cell_volumes(replace(old, points=points))
+    assert (remap.values["a"] * cell_volumes(new)).sum() == pytest.approx(2.0 * v_old.sum(), rel=1e-13)
+    assert np.all(remap.values["a"] > 0)

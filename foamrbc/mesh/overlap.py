@@ -38,10 +38,11 @@ def _signed_area(p: np.ndarray) -> float:
     return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
 
 
-def _triangles(polygons: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+def _triangles(polygons: list[np.ndarray], skip_folded: bool = False) -> tuple[np.ndarray, np.ndarray]:
     """Counter-clockwise triangles (T, 3, 2) covering the polygons, and the polygon of each: a fan
     from the first vertex whose fan triangles all have positive area (any vertex of a convex
-    polygon, the reflex vertex of a non-convex quad)."""
+    polygon, the reflex vertex of a non-convex quad). A folded polygon (no such vertex) is an
+    error, or with ``skip_folded`` left out: it covers nothing."""
     tris, owner = [], []
     for cell, poly in enumerate(polygons):
         n = len(poly)
@@ -51,6 +52,8 @@ def _triangles(polygons: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
             if all(_signed_area(t) > 0 for t in fan):
                 break
         else:
+            if skip_folded:
+                continue
             raise ValueError(f"cell {cell}'s meridian polygon {poly.tolist()} cannot be fanned into triangles")
         tris.append(fan)
         owner += [cell] * (n - 2)
@@ -112,8 +115,10 @@ def triangle_overlap_moments(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 def shared_moments(old: list[np.ndarray], new: list[np.ndarray], old_zone: np.ndarray,
                    new_zone: np.ndarray) -> csr_matrix:
     """(new cells x old cells) first moments ∫ r dA of the intersections of their meridian
-    polygons, for cells of the same zone only (no species crosses a zone in a remap)."""
-    tri_old, of_old = _triangles(old)
+    polygons, for cells of the same zone only (no species crosses a zone in a remap). Folded old
+    cells (a remesh is often asked for because one folded) share nothing: the new cells over them
+    take the means of the old cells they do overlap, and the per-zone correction keeps the content."""
+    tri_old, of_old = _triangles(old, skip_folded=True)
     tri_new, of_new = _triangles(new)
     reach_old = np.linalg.norm(tri_old - tri_old.mean(1, keepdims=True), axis=2).max(1)
     reach_new = np.linalg.norm(tri_new - tri_new.mean(1, keepdims=True), axis=2).max(1)
