@@ -1,0 +1,113 @@
+"""A camera-frame transit along a capillary, and its shape and speed section by section.
+
+Runs (or, with --summary-only, reads) a transit of a built-in scene (default ``capillary-1``: the
+seed's cell from -650 um through the in-vivo-like capillary) with `foamrbc run`, which remeshes and
+resumes, and prints from its ``steps.csv``:
+  * steps, remeshes, rbcFoam wall time and wall time per 100 um of travel;
+  * the volume record: |V/V0 - 1| (held by the dilation) and the corrections it took, largest per
+    step and net over the run (the honest measure of what the point motion loses);
+  * L/D, the cell velocity and its ratio to the mean plasma velocity Q/(pi R(x)^2) in the straight
+    part upstream and at each local minimum and maximum of R(x) (within 5 um of it).
+
+    .venv/bin/python benchmarks/camera_transit.py CASE [--scene capillary-1] [--size 0.7]
+                                                  [--max-dt 2e-3] [--summary-only]
+
+A killed run resumes: run the same command again.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+
+from foamrbc import layout
+from foamrbc.case import make_case
+from foamrbc.cli import main as cli
+from foamrbc.scene import load_scene, resolve
+
+UM = 1e-6
+
+
+def transit_case(case: Path, scene_name: str, size_um: float, max_dt: float) -> dict:
+    """The case's scene: the one it was made with, or the built-in one at this mesh size and step."""
+    if (case / "scene.yaml").is_file():
+        return load_scene(case / "scene.yaml")
+    raw = load_scene(scene_name)
+    base_dir = raw.pop("_base_dir", None)
+    raw["mesh"] = {**raw.get("mesh", {}), "size_um": size_um}
+    raw["time"].update({"max_dt_s": max_dt, "write_interval_s": 0.02})
+    scene = resolve(raw, base_dir=base_dir)
+    make_case(scene, case, progress=lambda *_: None)
+    return scene
+
+
+def sections(profile, x_min_um: float, x_max_um: float, settled_um: float) -> list[tuple[str, float, float]]:
+    """(label, from, to) in um: the straight stretch before R(x) first varies (from ``settled_um``,
+    past the start-up), and +-5 um about each local extremum of R."""
+    x = np.arange(x_min_um, x_max_um, 0.5)
+    r = np.array([profile.radius(v * UM) for v in x]) / UM
+    varying = np.flatnonzero(np.abs(np.diff(r)) > 1e-6)
+    out = []
+    if varying.size:
+        start = x[varying[0]]
+        out.append((f"{2 * r[0]:.1f} um straight", settled_um, start - 40))
+        inner = np.arange(varying[0] + 1, varying[-1] + 1)
+        for i in inner:
+            if (r[i] - r[i - 1]) * (r[i + 1] - r[i]) < 0:
+                kind = "minimum" if r[i] < r[i - 1] else "maximum"
+                out.append((f"{2 * r[i]:.1f} um {kind} at {x[i]:.0f}", x[i] - 5, x[i] + 5))
+        out.append((f"{2 * r[-1]:.1f} um after", x[varying[-1]] + 20, x[varying[-1]] + 80))
+    return out
+
+
+def summary(case: Path, scene: dict) -> None:
+    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
+        rows = list(csv.DictReader(f))
+    col = lambda name: np.array([float(r[name]) for r in rows])  # noqa: E731
+    x, ld, u = col("centroid_x_m_0") / UM, col("aspect_ratio_0"), col("velocity_x_m_s_0")
+    volume, correction = col("volume_m3_0"), col("volume_correction_0")
+    profile = layout.capillary_profile(scene)
+    u_mean = col("flow_rate_m3_s") / (math.pi * np.array([profile.radius(v * UM) for v in x]) ** 2)
+    wall, previous = 0.0, 0.0
+    for r in rows:  # wall_time_s starts from zero at each rbcFoam start (remesh, resume)
+        now = float(r["wall_time_s"])
+        wall += now - previous if now >= previous else now
+        previous = now
+    log = case / "postProcessing" / "rbcFoam" / "remeshes.csv"
+    remeshes = len(log.read_text().splitlines()) - 1 if log.is_file() else 0
+    print(f"{case}: {len(rows)} steps to t = {rows[-1]['time_s']} s, x {x[0]:.1f} -> {x[-1]:.1f} um, "
+          f"{remeshes} remeshes, rbcFoam wall {wall:.0f} s ({wall / ((x[-1] - x[0]) / 100):.0f} s per 100 um)")
+    print(f"volume: max |V/V0 - 1| {np.abs(volume / volume[0] - 1).max():.1e}; correction largest per step "
+          f"{np.abs(correction).max():.1e}, net {np.prod(1 + correction) - 1:+.2%}")
+    cap = scene["capillary"]
+    # the shape settles over the first ~50 um (the parachute forms in ~0.1 s)
+    for label, lo, hi in sections(profile, cap["start_um"], cap["end_um"], settled_um=x[0] + 50):
+        k = (x >= lo) & (x <= hi)
+        if k.any():
+            print(f"  {label:28s} L/D {ld[k].mean():.4f} [{ld[k].min():.4f}, {ld[k].max():.4f}]  U_cell "
+                  f"{u[k].mean() * 1e3:.3f} mm/s = {(u[k] / u_mean[k]).mean():.3f} U_mean  ({k.sum()} steps)")
+        else:
+            print(f"  {label:28s} not reached")
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("case", type=Path, help="case directory (made if missing; resumed if there)")
+    ap.add_argument("--scene", default="capillary-1", help="built-in camera-frame scene")
+    ap.add_argument("--size", type=float, default=0.7, help="mesh size [um]")
+    ap.add_argument("--max-dt", type=float, default=2e-3, help="largest time step [s]")
+    ap.add_argument("--summary-only", action="store_true", help="only read the case's steps.csv")
+    args = ap.parse_args()
+    scene = transit_case(args.case, args.scene, args.size, args.max_dt)
+    if not args.summary_only:
+        cli(["run", str(args.case)])
+    summary(args.case, scene)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
