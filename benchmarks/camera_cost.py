@@ -27,6 +27,7 @@ from pathlib import Path
 from foamrbc.case import make_case
 from foamrbc.cli import main as cli
 from foamrbc.foam import build
+from foamrbc.post.steps_csv import solver_wall_time
 from foamrbc.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
 
@@ -56,15 +57,9 @@ def n_cells(case: Path) -> int:
 
 
 def travel_rate(rows: list[dict]) -> tuple[float, float]:
-    """(distance travelled [m], wall time [s]) of a steps.csv: ``wall_time_s`` restarts from zero
-    at each rbcFoam start (remesh, resume), so it is summed step by step."""
+    """(distance travelled [m], rbcFoam wall time [s]) of a steps.csv."""
     position = "camera_position_m" if "camera_position_m" in rows[0] else "centroid_x_m_0"
-    wall, previous = 0.0, 0.0
-    for row in rows:
-        now = float(row["wall_time_s"])
-        wall += now - previous if now >= previous else now
-        previous = now
-    return float(rows[-1][position]) - float(rows[0][position]), wall
+    return float(rows[-1][position]) - float(rows[0][position]), solver_wall_time(rows)
 
 
 def main() -> int:

@@ -27,6 +27,8 @@ import numpy as np
 from foamrbc import layout
 from foamrbc.case import make_case
 from foamrbc.cli import main as cli
+from foamrbc.post.steps_csv import solver_wall_time
+from foamrbc.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
 
 UM = 1e-6
@@ -72,13 +74,8 @@ def summary(case: Path, scene: dict) -> None:
     volume, correction = col("volume_m3_0"), col("volume_correction_0")
     profile = layout.capillary_profile(scene)
     u_mean = col("flow_rate_m3_s") / (math.pi * np.array([profile.radius(v * UM) for v in x]) ** 2)
-    wall, previous = 0.0, 0.0
-    for r in rows:  # wall_time_s starts from zero at each rbcFoam start (remesh, resume)
-        now = float(r["wall_time_s"])
-        wall += now - previous if now >= previous else now
-        previous = now
-    log = case / "postProcessing" / "rbcFoam" / "remeshes.csv"
-    remeshes = len(log.read_text().splitlines()) - 1 if log.is_file() else 0
+    wall = solver_wall_time(rows)
+    remeshes = remesh_count(case)
     print(f"{case}: {len(rows)} steps to t = {rows[-1]['time_s']} s, x {x[0]:.1f} -> {x[-1]:.1f} um, "
           f"{remeshes} remeshes, rbcFoam wall {wall:.0f} s ({wall / ((x[-1] - x[0]) / 100):.0f} s per 100 um)")
     print(f"volume: max |V/V0 - 1| {np.abs(volume / volume[0] - 1).max():.1e}; correction largest per step "

@@ -64,3 +64,14 @@ def read_step_dicts(path: Path | str) -> list[dict[str, float]]:
     """The completed rows as ``{column: value}``, as :meth:`ResultsWriter.append_steps` takes them."""
     header, rows = read_steps_csv(path)
     return [dict(zip(header, row)) for row in rows]
+
+
+def solver_wall_time(rows) -> float:
+    """rbcFoam's wall time over steps.csv rows (any mapping with ``wall_time_s``): the column
+    restarts from zero at each rbcFoam start (remesh, resume), so it is summed step by step."""
+    total, previous = 0.0, 0.0
+    for row in rows:
+        now = float(row["wall_time_s"])
+        total += now - previous if now >= previous else now
+        previous = now
+    return total
