@@ -20,3 +20,6 @@ cells:
   mean_position_um: 30
 time:
   end_s: 4.0
+quality:
+  # the seed's standard ALE has no remeshing: the run stops where its mesh fails (that is the result)
+  remesh: false

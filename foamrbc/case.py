@@ -109,6 +109,7 @@ def camera_properties(scene: dict) -> str:
         "// displacement and fits the wall to R(x) below (linear between rows, constant beyond)\n"
         "frame           camera;\n"
         f"windowStart     {win.x_min:.15g};   // [m] lab x of the initial window's inlet\n"
+        f"capillaryEnd    {cap['end_um'] * layout.UM:.15g};   // [m] the run ends when the window's outlet reaches it\n"
         f"profile\n{len(x)}\n(\n{rows}\n);\n"
     )
 

@@ -29,7 +29,7 @@ _TIME_LINE = re.compile(r"^Time = ([0-9.eE+-]+)")
 
 @dataclass(frozen=True)
 class SolverOutcome:
-    state: str  # finished | remesh | diverged | killed
+    state: str  # finished | remesh | diverged | killed; stopped: a remesh asked for with quality.remesh off
     time_s: float
     reason: str
 

@@ -191,7 +191,7 @@ def run_summary(case: Path, scene: dict, wall_s: float) -> str:
 
 
 def _run_cells(case: Path, scene: dict, marker: Path) -> None:
-    from .rbcfoam_run import run_rbcfoam
+    from .rbcfoam_run import SolverOutcome, run_rbcfoam
 
     from .post.results import ResultsWriter
     from .remesh import remesh
@@ -208,6 +208,10 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
     while True:
         outcome = run_rbcfoam(case, scene)
         if outcome.state != "remesh":
+            break
+        if not scene["quality"]["remesh"]:
+            # the seed's standard ALE has no remeshing: where the mesh fails is the result
+            outcome = SolverOutcome("stopped", outcome.time_s, f"{outcome.reason}; quality.remesh is off")
             break
         steps_now = _step_count(case)
         futile = futile + 1 if steps_now - steps_before <= 1 else 0
@@ -235,6 +239,11 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
     print(run_summary(case, scene, time.perf_counter() - started))
     if outcome.state == "finished":
         marker.write_text(f"rbcFoam t = {outcome.time_s}\n")
+        return
+    if outcome.state == "stopped":
+        marker.write_text(f"rbcFoam stopped at t = {outcome.time_s}: {outcome.reason}\n")
+        print(f"{case}: stopped at t = {outcome.time_s:.6g} s on mesh quality ({outcome.reason}); everything "
+              "computed is kept")
         return
     raise FoamrbcError(f"rbcFoam stopped at t = {outcome.time_s:.6g} s: {outcome.reason}. Everything computed "
                        "so far is kept; `foamrbc run` again resumes from the last written time.")

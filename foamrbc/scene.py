@@ -73,8 +73,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "table": Key("invivo-8.5um.csv", str, "table: CSV with columns x_um,radius_um (a file next to the "
                      "scene, or a built-in name from foamrbc/geometry/data)"),
         "start_um": Key(-700.0, (int, float), "start of the simulated capillary [um] (full-length mesh)"),
-        "end_um": Key(300.0, (int, float), "end of the simulated capillary [um]: runs stop when the cells "
-                      "reach it"),
+        "end_um": Key(300.0, (int, float), "end of the simulated capillary [um]: a camera run ends when its "
+                      "window's outlet reaches it"),
     },
     "cells": {
         "count": Key(1, int, "number of red cells", check=lambda v: 0 <= v <= 20, allowed="0..20"),
@@ -125,6 +125,8 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "max_non_orthogonality_deg": Key(70.0, (int, float), "remesh above this non-orthogonality [deg]",
                                          check=lambda v: 0 < v < 90, allowed="0 < value < 90"),
         "max_skewness": _positive("remesh above this skewness", 4.0),
+        "remesh": Key(True, bool, "remesh when the quality crosses a limit; false stops the run there instead "
+                      "(the seed's standard ALE, to see where it fails)"),
     },
     "oxygen": {
         "initial_PO2_mmHg": Key(40.0, (int, float), "initial PO2 everywhere, Hb at equilibrium (seed: 40)",

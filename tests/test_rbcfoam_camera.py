@@ -9,6 +9,7 @@ steps (the same step sequence in the runs compared).
 
 from __future__ import annotations
 
+import copy
 import csv
 import math
 import re
@@ -288,3 +289,57 @@ def test_camera_run_stopped_and_resumed_matches_an_uninterrupted_one(tmp_path):
     # unreproduced-state size as the positions above; a camera state lost or doubled would be
     # ~1 um off
     assert np.abs(end_a - end_b).max() < 1e-3 * UM
+
+
+# -- 4. where a run ends: the capillary's end, or the first bad mesh with remeshing off ------------
+
+def _status(case: Path) -> str:
+    return (case / "postProcessing" / "rbcFoam" / "status").read_text()
+
+
+def test_camera_run_ends_when_its_window_reaches_the_capillary_end(tmp_path):
+    # the smoke camera window is -6.7 .. 6.7 um; with the capillary ending at 8 um its outlet gets
+    # there after ~1.3 um of travel, long before end_s (the cell moves ~5 um in 4 ms)
+    build(progress=lambda *_: None)
+    scene = _scene("smoke", "camera", 0.004, 2e-4, 1e-3, capillary={"start_um": -50.0, "end_um": 8.0})
+    case = tmp_path / "to-the-end"
+    make_case(scene, case, progress=lambda *_: None)
+    assert cli(["run", str(case)]) == 0
+    rows = _rows(case)
+    assert 1 < len(rows) < 20
+    outlet = [layout.window(scene).x_max + row["camera_shift_m"] for row in rows]
+    assert outlet[-1] >= 8 * UM > outlet[-2]
+    assert "capillary's end" in _status(case)
+    # the end state is written, and the finished case is not run again
+    assert float(_times(case)[-1].name) == pytest.approx(rows[-1]["time_s"], rel=1e-9)
+    assert cli(["run", str(case)]) == 0
+    assert len(_rows(case)) == len(rows)
+
+
+def test_with_remeshing_off_a_run_stops_at_the_first_bad_mesh_and_keeps_it(tmp_path, capsys):
+    # the standard-ALE comparison (bottleneck-ale): a skewness limit the first step's mesh already
+    # crosses, so the run must stop there, cleanly, instead of remeshing
+    build(progress=lambda *_: None)
+    scene = _scene("smoke", "ale", 0.004, 2e-4, 1e-3)
+    first = _rows_after_one_step(tmp_path, scene)
+    scene["quality"].update({"max_skewness": 0.999 * first["max_skewness"], "remesh": False})
+    case = tmp_path / "no-remesh"
+    make_case(scene, case, progress=lambda *_: None)
+    assert cli(["run", str(case)]) == 0
+    assert "stopped at t = " in capsys.readouterr().out
+    rows = _rows(case)
+    assert len(rows) == 1
+    assert not (case / "history").exists()  # no remesh
+    assert "mesh quality" in _status(case) and "remesh" in _status(case)
+    assert float(_times(case)[-1].name) == pytest.approx(rows[0]["time_s"], rel=1e-9)
+    assert cli(["run", str(case)]) == 0  # stopped counts as done: not re-run
+    assert len(_rows(case)) == 1
+
+
+def _rows_after_one_step(root: Path, scene: dict) -> dict[str, float]:
+    one = copy.deepcopy(scene)
+    one["time"].update({"end_s": one["time"]["dt_s"]})
+    case = root / "one-step"
+    make_case(one, case, progress=lambda *_: None)
+    assert cli(["run", str(case)]) == 0
+    return _rows(case)[0]

@@ -315,6 +315,19 @@ int main(int argc, char *argv[])
             return 3;
         }
 
+        if (camera && camera->reachedEnd(mesh.points()))
+        {
+            runTime.writeNow();
+            writeStatus
+            (
+                runTime, "finished",
+                "the camera window's outlet reached the capillary's end x = "
+              + Foam::name(camera->capillaryEnd()) + " m"
+            );
+            Info<< "End\n" << endl;
+            return 0;
+        }
+
         runTime.write();
 
         if (adaptive && outer < growBelow)

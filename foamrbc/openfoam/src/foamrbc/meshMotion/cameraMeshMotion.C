@@ -47,6 +47,7 @@ Foam::cameraMeshMotion::cameraMeshMotion
 :
     membraneMeshMotion(mesh, solid),
     windowStart_(cameraDict.get<scalar>("windowStart")),
+    capillaryEnd_(cameraDict.getOrDefault<scalar>("capillaryEnd", GREAT)),
     referencePosition_(position(points0_)),
     bearing_
     (
@@ -153,6 +154,17 @@ Foam::scalar Foam::cameraMeshMotion::windowShift(const pointField& points) const
         x = gMin(points.component(vector::X)());
     }
     return x - windowStart_;
+}
+
+
+bool Foam::cameraMeshMotion::reachedEnd(const pointField& points) const
+{
+    scalar outlet = -GREAT;
+    for (const point& pt : points)
+    {
+        outlet = max(outlet, pt.x());
+    }
+    return returnReduce(outlet, maxOp<scalar>()) >= capillaryEnd_;
 }
 
 

@@ -52,6 +52,8 @@ Description
     constant/cameraProperties:
         frame       camera;         // or ale: the standard ALE mesh motion
         windowStart -3.2e-05;       // [m] lab x of the scene's initial inlet
+        capillaryEnd 3e-04;         // [m] stop when the window's outlet reaches it
+                                    //     (optional; default: never)
         profile     ((x R) ...);    // [m] capillary radius R(x), x increasing
 \*---------------------------------------------------------------------------*/
 
@@ -74,6 +76,10 @@ class cameraMeshMotion
 
     //- Lab x of the scene's initial window inlet [m]
     scalar windowStart_;
+
+    //- Lab x of the simulated capillary's end: the run is over when the
+    //  window's outlet reaches it (the cells have seen the whole profile)
+    scalar capillaryEnd_;
 
     //- Camera position of the reference mesh
     scalar referencePosition_;
@@ -110,6 +116,11 @@ public:
     scalar windowShift(const pointField& points) const;
 
     //- Axial extent of the capillary profile [m]
+    //- Whether the window's outlet has reached the capillary's end
+    bool reachedEnd(const pointField& points) const;
+
+    scalar capillaryEnd() const { return capillaryEnd_; }
+
     scalar profileStart() const { return profileX_.first(); }
     scalar profileEnd() const { return profileX_.last(); }
 
