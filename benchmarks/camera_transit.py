@@ -6,8 +6,10 @@ resumes, and prints from its ``steps.csv``:
   * steps, remeshes, rbcFoam wall time and wall time per 100 um of travel;
   * the volume record: |V/V0 - 1| (held by the dilation) and the corrections it took, largest per
     step and net over the run (the honest measure of what the point motion loses);
-  * L/D, the cell velocity and its ratio to the mean plasma velocity Q/(pi R(x)^2) in the straight
-    part upstream and at each local minimum and maximum of R(x) (within 5 um of it).
+  * for the middle cell (of 1, 3 or 5): L/D, the cell velocity and its ratio to the mean plasma
+    velocity Q/(pi R(x)^2), and what the cells add to the window's resistance dp/Q over the
+    plasma-only Poiseuille resistance, in the straight part upstream, at each local minimum and
+    maximum of R(x) (within 5 um of it, or a plateau's inner part) and in the straight part after.
 
     .venv/bin/python benchmarks/camera_transit.py CASE [--scene capillary-1] [--size 0.7]
                                                   [--max-dt 2e-3] [--summary-only]
@@ -27,6 +29,7 @@ import numpy as np
 from foamrbc import layout
 from foamrbc.case import make_case
 from foamrbc.cli import main as cli
+from foamrbc.post.derived import poiseuille_resistance
 from foamrbc.post.steps_csv import solver_wall_time
 from foamrbc.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
@@ -49,7 +52,8 @@ def transit_case(case: Path, scene_name: str, size_um: float, max_dt: float) -> 
 
 def sections(profile, x_min_um: float, x_max_um: float, settled_um: float) -> list[tuple[str, float, float]]:
     """(label, from, to) in um: the straight stretch before R(x) first varies (from ``settled_um``,
-    past the start-up), and +-5 um about each local extremum of R."""
+    past the start-up), each local extremum of R (+-5 um about it, or, for a plateau such as a
+    bottleneck's throat, the plateau less 20 um at each end) and the straight stretch after."""
     x = np.arange(x_min_um, x_max_um, 0.5)
     r = np.array([profile.radius(v * UM) for v in x]) / UM
     varying = np.flatnonzero(np.abs(np.diff(r)) > 1e-6)
@@ -57,12 +61,21 @@ def sections(profile, x_min_um: float, x_max_um: float, settled_um: float) -> li
     if varying.size:
         start = x[varying[0]]
         out.append((f"{2 * r[0]:.1f} um straight", settled_um, start - 40))
-        inner = np.arange(varying[0] + 1, varying[-1] + 1)
-        for i in inner:
-            if (r[i] - r[i - 1]) * (r[i + 1] - r[i]) < 0:
+        i, last = varying[0] + 1, varying[-1]
+        while i <= last:
+            if (r[i] - r[i - 1]) * (r[i + 1] - r[i]) <= 0 and r[i] != r[i - 1]:
                 kind = "minimum" if r[i] < r[i - 1] else "maximum"
-                out.append((f"{2 * r[i]:.1f} um {kind} at {x[i]:.0f}", x[i] - 5, x[i] + 5))
-        out.append((f"{2 * r[-1]:.1f} um after", x[varying[-1]] + 20, x[varying[-1]] + 80))
+                plateau = np.flatnonzero(np.abs(r - r[i]) < 1e-3)
+                plateau = plateau[(plateau >= i) & (plateau <= i + np.argmax(np.abs(r[i:] - r[i]) >= 1e-3))]
+                lo, hi = x[plateau[0]], x[plateau[-1]]
+                if hi - lo > 50:
+                    out.append((f"{2 * r[i]:.1f} um {kind} {lo:.0f}-{hi:.0f}", lo + 20, hi - 20))
+                else:
+                    out.append((f"{2 * r[i]:.1f} um {kind} at {x[i]:.0f}", x[i] - 5, x[i] + 5))
+                i = plateau[-1] + 1
+            else:
+                i += 1
+        out.append((f"{2 * r[-1]:.1f} um after", x[last] + 20, x[last] + 80))
     return out
 
 
@@ -70,23 +83,35 @@ def summary(case: Path, scene: dict) -> None:
     with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
         rows = list(csv.DictReader(f))
     col = lambda name: np.array([float(r[name]) for r in rows])  # noqa: E731
-    x, ld, u = col("centroid_x_m_0") / UM, col("aspect_ratio_0"), col("velocity_x_m_s_0")
-    volume, correction = col("volume_m3_0"), col("volume_correction_0")
+    n_cells = scene["cells"]["count"]
+    mid = n_cells // 2  # the middle cell, as the seed reports for trains
+    x, ld, u = col(f"centroid_x_m_{mid}") / UM, col(f"aspect_ratio_{mid}"), col(f"velocity_x_m_s_{mid}")
+    volumes = [col(f"volume_m3_{k}") for k in range(n_cells)]
+    corrections = [col(f"volume_correction_{k}") for k in range(n_cells)]
     profile = layout.capillary_profile(scene)
+    # what the cells add to the window's resistance: (p_in - p_out)/Q less the plasma-only
+    # Poiseuille resistance of the same window (for 0 cells the excess is 0 by definition)
+    win = layout.window(scene)
+    shift = col("camera_shift_m") if "camera_shift_m" in rows[0] else np.zeros(len(rows))
+    excess = col("resistance_Pa_s_m3") - poiseuille_resistance(scene, win.x_min + shift, win.x_max + shift)
     u_mean = col("flow_rate_m3_s") / (math.pi * np.array([profile.radius(v * UM) for v in x]) ** 2)
     wall = solver_wall_time(rows)
     remeshes = remesh_count(case)
     print(f"{case}: {len(rows)} steps to t = {rows[-1]['time_s']} s, x {x[0]:.1f} -> {x[-1]:.1f} um, "
           f"{remeshes} remeshes, rbcFoam wall {wall:.0f} s ({wall / ((x[-1] - x[0]) / 100):.0f} s per 100 um)")
-    print(f"volume: max |V/V0 - 1| {np.abs(volume / volume[0] - 1).max():.1e}; correction largest per step "
-          f"{np.abs(correction).max():.1e}, net {np.prod(1 + correction) - 1:+.2%}")
+    for k, (volume, correction) in enumerate(zip(volumes, corrections)):
+        print(f"cell {k} volume: max |V/V0 - 1| {np.abs(volume / volume[0] - 1).max():.1e}; correction largest "
+              f"per step {np.abs(correction).max():.1e}, net {np.prod(1 + correction) - 1:+.2%}")
+    if n_cells > 1:
+        print(f"sections by cell {mid} (the middle one):")
     cap = scene["capillary"]
     # the shape settles over the first ~50 um (the parachute forms in ~0.1 s)
     for label, lo, hi in sections(profile, cap["start_um"], cap["end_um"], settled_um=x[0] + 50):
         k = (x >= lo) & (x <= hi)
         if k.any():
             print(f"  {label:28s} L/D {ld[k].mean():.4f} [{ld[k].min():.4f}, {ld[k].max():.4f}]  U_cell "
-                  f"{u[k].mean() * 1e3:.3f} mm/s = {(u[k] / u_mean[k]).mean():.3f} U_mean  ({k.sum()} steps)")
+                  f"{u[k].mean() * 1e3:.3f} mm/s = {(u[k] / u_mean[k]).mean():.3f} U_mean  excess dp/Q "
+                  f"{excess[k].mean():.3e} Pa s/m3  ({k.sum()} steps)")
         else:
             print(f"  {label:28s} not reached")
 

@@ -173,8 +173,10 @@ def run_summary(case: Path, scene: dict, wall_s: float) -> str:
     from .remesh import remesh_count
 
     steps_csv = case / "postProcessing" / "rbcFoam" / "steps.csv"
-    with open(steps_csv) as f:
-        rows = list(csv.DictReader(f))
+    rows = []
+    if steps_csv.is_file():
+        with open(steps_csv) as f:
+            rows = list(csv.DictReader(f))
     if not rows:
         return f"{case}: no step completed ({wall_s:.0f} s)"
     n = scene["cells"]["count"]
@@ -188,6 +190,16 @@ def run_summary(case: Path, scene: dict, wall_s: float) -> str:
     return (f"{case}: t = {float(last['time_s']):.6g} s, cells moved {1e6 * (mean_x(last) - start_x):.2f} um "
             f"(now at {1e6 * mean_x(last):.2f} um), {len(rows)} steps, {remesh_count(case)} remeshes, "
             f"wall time {wall_s:.0f} s")
+
+
+def _retry_on_a_fresh_mesh(case: Path, scene: dict, outcome, last_remesh: float | None) -> bool:
+    """Whether a diverged run is remeshed and continued: adaptive steps cut to the minimum (not a
+    step size the scene fixed), after at least one step, remeshing on, and not already remeshed at
+    this very time (then the fresh mesh did not help, and the run stops with the reason)."""
+    if outcome.state != "diverged" or "minDeltaT reached" not in outcome.reason or not scene["quality"]["remesh"]:
+        return False
+    latest = float(max(_time_dirs(case), key=lambda p: float(p.name)).name)
+    return latest > 0 and (last_remesh is None or latest > last_remesh)
 
 
 def _run_cells(case: Path, scene: dict, marker: Path) -> None:
@@ -207,6 +219,11 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
     steps_before = _step_count(case)
     while True:
         outcome = run_rbcfoam(case, scene)
+        if _retry_on_a_fresh_mesh(case, scene, outcome, last_remesh):
+            # the step would not converge at any step size from the last state; on a nearly
+            # skewed mesh a fresh one mends that (the seed's bottleneck entrance: 66 deg in the
+            # cytosol, the outer iterations diverging even at 1e-7 s): once per time
+            outcome = SolverOutcome("remesh", outcome.time_s, f"diverged: {outcome.reason}")
         if outcome.state != "remesh":
             break
         if not scene["quality"]["remesh"]:

@@ -25,9 +25,13 @@ UM = 1e-6
 #: (tests/test_rbcfoam_oxygen.py) at a few iterations per solve.
 LINEAR_SOLVER = {"solver": "PBiCGStab", "preconditioner": "DILU", "tolerance": 1e-13, "relTol": 0,
                  "maxIter": 2000}
-#: ODE solver of the reactions per cytosol cell (hemoglobinKinetics): seulex at
-#: relTol 1e-8 was within 1e-8 in SO2 of SciPy/Cantera (tests/test_kinetics_openfoam.py)
-ODE_SOLVER = {"solver": "seulex", "absTol": 1e-12, "relTol": 1e-8}
+#: ODE solver of the reactions per cytosol cell (hemoglobinKinetics). Rosenbrock34
+#: at relTol 1e-6 is the fastest setting within 1e-6 in SO2 on all four transients
+#: of benchmarks/kinetics_openfoam_work_precision.py (2.4e-8 at 1 ms steps); on the
+#: five-cell oxygen-6.5 window (benchmarks/oxygen_cost.py cases, 3 steps) it took
+#: 0.24 s per step against seulex at relTol 1e-8's 4.8 s, and the cells' SO2 differed
+#: by 3e-10. All three solvers are checked against SciPy in tests/test_kinetics_openfoam.py.
+ODE_SOLVER = {"solver": "Rosenbrock34", "absTol": 1e-10, "relTol": 1e-6}
 
 
 def mechanism_for(scene: dict):

@@ -343,3 +343,17 @@ def _rows_after_one_step(root: Path, scene: dict) -> dict[str, float]:
     make_case(one, case, progress=lambda *_: None)
     assert cli(["run", str(case)]) == 0
     return _rows(case)[0]
+
+
+def test_a_run_that_diverges_at_its_first_step_stops_with_the_reason(tmp_path, capsys):
+    # a 50 ms fixed step on the smoke cell (stable steps are ~1 ms) diverges before any step is
+    # done: the run must say so, not fail on the missing steps.csv
+    build(progress=lambda *_: None)
+    scene = _scene("smoke", "ale", 0.1, 0.05, 0.05)
+    case = tmp_path / "diverges"
+    make_case(scene, case, progress=lambda *_: None)
+    assert cli(["run", str(case)]) == 1
+    captured = capsys.readouterr()
+    assert "no step completed" in captured.out
+    assert "rbcFoam stopped at t = 0 s" in captured.err and "deltaT = 0.05" in captured.err
+    assert "Traceback" not in captured.err

@@ -125,3 +125,27 @@ def test_a_time_whose_species_were_cut_short_is_set_aside(tmp_path):
     assert set_aside_incomplete_times(case) == [times[-1].name, times[-2].name]
     assert times[-3].is_dir()
 
+
+
+def test_a_run_that_cannot_converge_is_remeshed_once_per_time(tmp_path):
+    # the seed's bottleneck entrance (bottleneck-camera at 538 um): the outer iterations diverged
+    # at every step size down to minDeltaT on a 66 deg cytosol; remeshed there, the run went on.
+    # The run loop does that once per time, only for adaptive steps cut to the minimum after at
+    # least one step, and never with remeshing off
+    from foamrbc.rbcfoam_run import SolverOutcome
+    from foamrbc.run import _retry_on_a_fresh_mesh
+
+    case = tmp_path / "case"
+    for t in ("0", "0.25"):
+        (case / t).mkdir(parents=True)
+    scene = {"quality": {"remesh": True}}
+    stuck = SolverOutcome("diverged", 0.25, "outer iterations did not converge with deltaT = 1e-07 (minDeltaT reached)")
+    assert _retry_on_a_fresh_mesh(case, scene, stuck, last_remesh=None)
+    assert _retry_on_a_fresh_mesh(case, scene, stuck, last_remesh=0.1)
+    assert not _retry_on_a_fresh_mesh(case, scene, stuck, last_remesh=0.25)  # the fresh mesh did not help
+    assert not _retry_on_a_fresh_mesh(case, {"quality": {"remesh": False}}, stuck, last_remesh=None)
+    fixed = SolverOutcome("diverged", 0.25, "NaN or a runaway velocity with deltaT = 0.05 (adjustTimeStep off)")
+    assert not _retry_on_a_fresh_mesh(case, scene, fixed, last_remesh=None)
+    assert not _retry_on_a_fresh_mesh(case, scene, SolverOutcome("finished", 1.0, "end time reached"), None)
+    (case / "0.25").rmdir()  # nothing computed yet: the start itself will not go
+    assert not _retry_on_a_fresh_mesh(case, scene, stuck, last_remesh=None)

@@ -73,6 +73,8 @@ DESCRIPTIONS = {
     "o2_outflow_mol_s": "net O2 transported out through every other patch, this step",
     "o2_balance_step": "(content - content before the step - dt (inflow - outflow)) / content",
     "o2_balance_run": "the O2 balance residual since the start of the run",
+    "species_wall_time_s": "wall-clock time of this step's species solve (transport and reactions)",
+    "reaction_wall_time_s": "wall-clock time of this step's hemoglobin reactions alone",
     "so2": "SO2: volume mean over cytosol_k of the local saturation sum(i h_i) / (4 sum(h_i))",
     "po2_Pa": "volume mean over cytosol_k of PO2 = a/beta",
     "o2_membrane_flux_mol_s": "O2 transported into red cell k through its outer membrane surface, this step",

@@ -8,6 +8,8 @@
 #include "laplacianScheme.H"
 #include "IStringStream.H"
 
+#include <chrono>
+
 // * * * * * * * * * * * * * * * Local helpers * * * * * * * * * * * * * * * //
 
 namespace
@@ -639,6 +641,12 @@ void Foam::redCellSpecies::solve
     const scalar wallLabOffset
 )
 {
+    typedef std::chrono::steady_clock clock;
+    const clock::time_point started = clock::now();
+    const auto seconds = [](const clock::time_point from)
+    {
+        return std::chrono::duration<double>(clock::now() - from).count();
+    };
     const scalar dt = mesh_.time().deltaTValue();
     const scalarField& V = mesh_.V();
     const scalarField V0(lastV_);
@@ -778,7 +786,9 @@ void Foam::redCellSpecies::solve
     }
 
     // -- reactions ------------------------------------------------------------
+    const clock::time_point reacting = clock::now();
     react(dt);
+    reactionWallTime_ = seconds(reacting);
 
     // -- balance --------------------------------------------------------------
     content_ = o2Content(V);
@@ -796,6 +806,7 @@ void Foam::redCellSpecies::solve
     lastPoints_ = mesh_.points();
     lastV_ = V;
     updateObservables();
+    solveWallTime_ = seconds(started);
 
     Info<< "    species: O2 content " << content_ << " mol, wall inflow " << wallInflowRate_
         << " mol/s, outflow " << outflowRate_ << " mol/s, balance residual "
@@ -817,7 +828,8 @@ Foam::wordList Foam::redCellSpecies::columnNames() const
     DynamicList<word> names
     ({
         "o2_content_mol", "o2_wall_inflow_mol_s", "o2_outflow_mol_s",
-        "o2_balance_step", "o2_balance_run"
+        "o2_balance_step", "o2_balance_run",
+        "species_wall_time_s", "reaction_wall_time_s"
     });
     for (label k = 0; k < solid_.nRedCells(); ++k)
     {
@@ -834,7 +846,8 @@ Foam::scalarList Foam::redCellSpecies::columnValues() const
 {
     DynamicList<scalar> v
     ({
-        content_, wallInflowRate_, outflowRate_, stepResidual_, totalResidual_
+        content_, wallInflowRate_, outflowRate_, stepResidual_, totalResidual_,
+        solveWallTime_, reactionWallTime_
     });
     for (label k = 0; k < solid_.nRedCells(); ++k)
     {

@@ -133,6 +133,10 @@ private:
 
     // Results of the last step (for the CSV)
     scalar content_, wallInflowRate_, outflowRate_, stepResidual_, totalResidual_;
+
+    //- Wall-clock time of the last step's species solve and of its
+    //  reactions alone [s]: what the species cost on top of the flow
+    scalar solveWallTime_ = 0, reactionWallTime_ = 0;
     scalar hbRescale_;       // max |factor - 1| of the per-cell Hb rescale
     scalarList membraneFlux_, cellSO2_, cellPO2_;
     label nOdeCalls_;
