@@ -58,6 +58,8 @@ DESCRIPTIONS = {
                                   "before rbcFoam restored it (incompressible membrane)",
     "membrane_hourglass_m": "largest distance of a membrane point from where its cells' affine maps put it, "
                             "before rbcFoam damped that hourglass mismatch",
+    "elastic_viscosity_factor": "the factor k of the implicit elastic viscosity k 2 W1 dt the step converged with "
+                                "(raised on a step that did not converge, see RBC maxElasticViscosityFactor)",
     "camera_position_m": "camera position m_c (lab frame)",
     "camera_velocity_m_s": "camera velocity U_c = dm_c/dt",
     "camera_shift_m": "axial translation of the camera window from the scene's initial window (lab frame)",

@@ -207,6 +207,21 @@ int main(int argc, char *argv[])
             U = U0;
             p = p0;
             runTime.setTime(t0, index0);
+            if (elasticViscosityFactor < maxElasticViscosityFactor)
+            {
+                if (factorJustRelaxed)
+                {
+                    factorRelaxWait = min(2*factorRelaxWait, 8*relaxElasticViscosityAfter);
+                }
+                factorJustRelaxed = false;
+                elasticViscosityFactor = min(2*elasticViscosityFactor, maxElasticViscosityFactor);
+                stepsSinceFactorChange = 0;
+                Info<< "    step not converged (" << lastOuter
+                    << " outer iterations); retrying with elasticViscosityFactor "
+                    << elasticViscosityFactor << endl;
+                runTime.setDeltaT(dt);
+                continue;
+            }
             if (!adaptive || 0.5*dt < minDeltaT)
             {
                 writeStatus
@@ -293,6 +308,7 @@ int main(int argc, char *argv[])
         info.flowRate =
             outletPatch >= 0 ? measures.revolution()*gSum(phi.boundaryField()[outletPatch]) : 0;
         info.wallTime = runTime.elapsedClockTime();
+        info.elasticViscosityFactor = elasticViscosityFactor;
         if (camera) camera->record(info, points0, runTime.deltaTValue());
         measures.write(U, p, phi, info);
 
@@ -329,6 +345,18 @@ int main(int argc, char *argv[])
         }
 
         runTime.write();
+
+        factorJustRelaxed = false;
+        if
+        (
+            elasticViscosityFactor > elasticViscosityFactor0
+         && ++stepsSinceFactorChange >= factorRelaxWait
+        )
+        {
+            elasticViscosityFactor = max(elasticViscosityFactor0, 0.5*elasticViscosityFactor);
+            stepsSinceFactorChange = 0;
+            factorJustRelaxed = true;
+        }
 
         if (adaptive && outer < growBelow)
         {

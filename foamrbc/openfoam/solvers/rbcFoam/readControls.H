@@ -17,7 +17,21 @@ const label nPressureCorr = rbcDict.getOrDefault<label>("nCorrectors", 1);
 // eta = factor x 2 W1 x dt: a factor above 1 over-damps the fixed-point
 // iteration on the positions (stabler, more iterations); it does not change
 // the converged solution
-const scalar elasticViscosityFactor = rbcDict.getOrDefault<scalar>("elasticViscosityFactor", 1.0);
+const scalar elasticViscosityFactor0 = rbcDict.getOrDefault<scalar>("elasticViscosityFactor", 1.0);
+// A step that does not converge is first retried at the same deltaT with the
+// factor doubled, up to this (the default: never), and only then with half the
+// step; the factor halves back after relaxElasticViscosityAfter converged steps,
+// a wait that doubles (up to 8x) each time a step fails right after it.
+// Where the iteration, not the time discretisation, limits the step (the seed's
+// 3 um throat) that keeps deltaT ~3x larger; where the step is easy a factor
+// above 1 costs iterations (straight 9 um part: 75 outer per step against 42)
+const scalar maxElasticViscosityFactor =
+    max(elasticViscosityFactor0, rbcDict.getOrDefault<scalar>("maxElasticViscosityFactor", elasticViscosityFactor0));
+const label relaxElasticViscosityAfter = rbcDict.getOrDefault<label>("relaxElasticViscosityAfter", 10);
+scalar elasticViscosityFactor = elasticViscosityFactor0;
+label stepsSinceFactorChange = 0;
+label factorRelaxWait = relaxElasticViscosityAfter;
+bool factorJustRelaxed = false;
 const bool conserveVolume = rbcDict.getOrDefault<bool>("conserveVolume", true);
 // keep every membrane cell's volume (membraneCellVolumes says why)
 const bool conserveMembraneCells = rbcDict.getOrDefault<bool>("conserveMembraneCells", true);

@@ -66,7 +66,7 @@ void Foam::redCellMeasures::open()
     os  << "time_s,dt_s,p_inlet_Pa,p_outlet_Pa,flow_rate_m3_s,resistance_Pa_s_m3,"
         << "max_non_orthogonality_deg,max_skewness,outer_iterations,"
         << "velocity_change,pressure_residual,momentum_residual,wall_time_s,"
-        << "membrane_cell_volume_error,membrane_hourglass_m";
+        << "membrane_cell_volume_error,membrane_hourglass_m,elastic_viscosity_factor";
     if (camera_)
     {
         os  << ",camera_position_m,camera_velocity_m_s,camera_shift_m";
@@ -141,7 +141,8 @@ void Foam::redCellMeasures::write
         << ',' << info.maxNonOrthogonality << ',' << info.maxSkewness << ','
         << info.outerIterations << ',' << info.velocityChange << ','
         << info.pressureResidual << ',' << info.momentumResidual << ',' << info.wallTime
-        << ',' << info.membraneVolumeError << ',' << info.membraneHourglass;
+        << ',' << info.membraneVolumeError << ',' << info.membraneHourglass
+        << ',' << info.elasticViscosityFactor;
     if (camera_)
     {
         os  << ',' << info.cameraPosition << ',' << info.cameraVelocity << ',' << info.cameraShift;

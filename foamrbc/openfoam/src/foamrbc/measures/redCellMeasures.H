@@ -39,6 +39,9 @@ struct stepInfo
     //- Largest hourglass mismatch of a membrane point before membraneHourglass
     //  damped it [m]
     scalar membraneHourglass = 0;
+
+    //- The elastic viscosity factor the step converged with
+    scalar elasticViscosityFactor = 1;
     //- Camera frame only: m_c, U_c over the step and the window's axial
     //  shift from the scene's initial window
     scalar cameraPosition = 0;
