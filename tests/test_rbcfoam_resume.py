@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import os
+import re
 import shutil
 import signal
 import subprocess
@@ -149,3 +150,32 @@ def test_a_run_that_cannot_converge_is_remeshed_once_per_time(tmp_path):
     assert not _retry_on_a_fresh_mesh(case, scene, SolverOutcome("finished", 1.0, "end time reached"), None)
     (case / "0.25").rmdir()  # nothing computed yet: the start itself will not go
     assert not _retry_on_a_fresh_mesh(case, scene, stuck, last_remesh=None)
+
+
+def test_a_run_resumed_by_a_solver_with_other_columns_keeps_its_series(tmp_path):
+    # a case started by an rbcFoam that wrote fewer columns (here: without
+    # elastic_viscosity_factor, as before it existed) and resumed by this one: the kept lines are
+    # put under the new header by column name, nan where they had no value
+    build(progress=lambda *_: None)
+    case = _smoke_case(tmp_path / "smoke")
+    control = case / "system" / "controlDict"
+    full = control.read_text()
+    control.write_text(re.sub(r"\nendTime\s+[^;]+;", "\nendTime 0.0003;", full))
+    assert main(["run", str(case)]) == 0
+    steps_csv = case / "postProcessing" / "rbcFoam" / "steps.csv"
+    header, *lines = steps_csv.read_text().splitlines()
+    names = header.split(",")
+    drop = names.index("elastic_viscosity_factor")
+    old = [",".join(v for i, v in enumerate(line.split(",")) if i != drop) for line in [header, *lines]]
+    steps_csv.write_text("\n".join(old) + "\n")
+    before = [dict(zip(names, line.split(","))) for line in lines]
+
+    control.write_text(full)
+    shutil.rmtree(case / ".foamrbc", ignore_errors=True)  # the finished marker of the short run
+    assert main(["run", str(case)]) == 0
+    rows = _rows(case)
+    assert len(rows) == STEPS
+    for kept, row in zip(before, rows[:3]):
+        assert row["elastic_viscosity_factor"] == "nan"
+        assert all(row[k] == kept[k] for k in names if k != "elastic_viscosity_factor")
+    assert all(float(row["elastic_viscosity_factor"]) == 1.0 for row in rows[3:])

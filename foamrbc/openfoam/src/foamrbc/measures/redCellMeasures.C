@@ -2,6 +2,9 @@
 #include "IFstream.H"
 #include "OSspecific.H"
 
+#include <sstream>
+#include <vector>
+
 Foam::redCellMeasures::redCellMeasures
 (
     const fvMesh& mesh,
@@ -33,8 +36,8 @@ Foam::redCellMeasures::redCellMeasures
     if (isFile(file))
     {
         IFstream is(file);
-        string line, header;
-        is.getLine(header);
+        string line;
+        is.getLine(keptHeader_);
         while (is.good() && is.getLine(line))
         {
             if (line.empty()) continue;
@@ -62,25 +65,68 @@ void Foam::redCellMeasures::open()
     mkDir(dir);
     out_.reset(new OFstream(dir/"steps.csv"));
     out_().precision(12);
-    OFstream& os = out_();
-    os  << "time_s,dt_s,p_inlet_Pa,p_outlet_Pa,flow_rate_m3_s,resistance_Pa_s_m3,"
+    std::ostringstream header;
+    header
+        << "time_s,dt_s,p_inlet_Pa,p_outlet_Pa,flow_rate_m3_s,resistance_Pa_s_m3,"
         << "max_non_orthogonality_deg,max_skewness,outer_iterations,"
         << "velocity_change,pressure_residual,momentum_residual,wall_time_s,"
         << "membrane_cell_volume_error,membrane_hourglass_m,elastic_viscosity_factor";
     if (camera_)
     {
-        os  << ",camera_position_m,camera_velocity_m_s,camera_shift_m";
+        header << ",camera_position_m,camera_velocity_m_s,camera_shift_m";
     }
     for (label k = 0; k < solid_.nRedCells(); ++k)
     {
         const word s("_" + Foam::name(k));
-        os  << ",centroid_x_m" << s << ",velocity_x_m_s" << s << ",length_m" << s
+        header
+            << ",centroid_x_m" << s << ",velocity_x_m_s" << s << ",length_m" << s
             << ",diameter_m" << s << ",aspect_ratio" << s << ",volume_m3" << s
             << ",area_m2" << s << ",volume_correction" << s;
     }
-    for (const word& name : extraColumns_) os << ',' << name;
-    os  << nl;
-    for (const string& line : kept_) os << line.c_str() << nl;
+    for (const word& name : extraColumns_) header << ',' << name;
+
+    OFstream& os = out_();
+    os  << header.str().c_str() << nl;
+    if (kept_.size() && keptHeader_ != header.str())
+    {
+        // A run resumed by a solver that writes other columns (a newer
+        // rbcFoam): the kept lines are put under the new header by column
+        // name, nan where the old file had no such column, so no line of
+        // the series is lost or misread
+        const auto split = [](const std::string& text)
+        {
+            std::vector<std::string> fields;
+            std::istringstream is(text);
+            std::string field;
+            while (std::getline(is, field, ',')) fields.push_back(field);
+            return fields;
+        };
+        const std::vector<std::string> oldNames(split(keptHeader_));
+        const std::vector<std::string> newNames(split(header.str()));
+        std::vector<int> from(newNames.size(), -1);
+        for (std::size_t j = 0; j < newNames.size(); ++j)
+        {
+            for (std::size_t i = 0; i < oldNames.size(); ++i)
+            {
+                if (oldNames[i] == newNames[j]) from[j] = int(i);
+            }
+        }
+        for (const string& line : kept_)
+        {
+            const std::vector<std::string> values(split(line));
+            for (std::size_t j = 0; j < newNames.size(); ++j)
+            {
+                if (j) os << ',';
+                const int i = from[j];
+                os  << (i >= 0 && std::size_t(i) < values.size() ? values[i].c_str() : "nan");
+            }
+            os  << nl;
+        }
+    }
+    else
+    {
+        for (const string& line : kept_) os << line.c_str() << nl;
+    }
     kept_.clear();
     os.flush();
 }

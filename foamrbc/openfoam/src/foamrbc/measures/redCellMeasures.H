@@ -64,6 +64,9 @@ class redCellMeasures
     autoPtr<OFstream> out_;
     //- Lines kept from an earlier run (up to the restart time)
     DynamicList<string> kept_;
+
+    //- Header of the steps.csv the kept lines came from
+    string keptHeader_;
     //- Columns appended after the built-in ones (e.g. species)
     wordList extraColumns_;
 
