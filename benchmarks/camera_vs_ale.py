@@ -3,8 +3,8 @@ the full-length mesh (``bottleneck-camera`` and ``bottleneck-ale``).
 
 Reads two finished (or stopped) cases' ``steps.csv`` and prints
   * where and why the standard-ALE run stopped (its status), and the camera run's extent;
-  * over the ALE run's steps (all taken while its mesh quality was within the limits, since it
-    stops at the first step past them), the largest differences of the two runs' cell position
+  * over the ALE run's steps while its mesh quality was within the scene's limits (it stops at
+    the first step past them), the largest differences of the two runs' cell position
     and aspect ratio L/D, the camera's interpolated linearly in time onto the ALE's step times:
     relative to the distance travelled and to L/D, against the issue's 2 %;
   * mesh quality at matching positions: the camera's largest non-orthogonality over the ALE
@@ -25,6 +25,8 @@ from pathlib import Path
 
 import numpy as np
 
+from foamrbc.scene import load_scene
+
 UM = 1e-6
 
 
@@ -42,10 +44,12 @@ def status(case: Path) -> str:
     return " ".join(path.read_text().split()) if path.is_file() else "(no status: still running?)"
 
 
-def compare(camera: dict[str, np.ndarray], ale: dict[str, np.ndarray], x0: float) -> dict[str, float]:
-    """Largest relative differences over the ALE steps that the camera run also covers."""
+def compare(camera: dict[str, np.ndarray], ale: dict[str, np.ndarray], x0: float, limits: dict) -> dict[str, float]:
+    """Largest relative differences over the ALE steps within the quality limits that the camera
+    run also covers (the step that crossed a limit, where the ALE run stopped, is left out)."""
     t = ale["time_s"]
-    covered = t <= camera["time_s"][-1]
+    covered = ((t <= camera["time_s"][-1]) & (ale["max_non_orthogonality_deg"] <= limits["max_non_orthogonality_deg"])
+               & (ale["max_skewness"] <= limits["max_skewness"]))
     t = t[covered]
     x_cam = np.interp(t, camera["time_s"], camera["centroid_x_m_0"])
     ld_cam = np.interp(t, camera["time_s"], camera["aspect_ratio_0"])
@@ -79,7 +83,7 @@ def main() -> None:
           f"{ale['centroid_x_m_0'][-1] / UM:.1f} um, {len(ale['time_s'])} steps; {status(args.ale)}")
     print(f"ALE at its last step: max non-orthogonality {ale['max_non_orthogonality_deg'][-1]:.1f} deg, "
           f"max skewness {ale['max_skewness'][-1]:.2f}")
-    d = compare(camera, ale, x0)
+    d = compare(camera, ale, x0, load_scene(args.ale / "scene.yaml")["quality"])
     print(f"over the {d['steps']} ALE steps to t = {d['until_s']:.4g} s (quality within the limits):")
     print(f"  position: max |x_camera - x_ALE| {d['position_um']:.3f} um, "
           f"{100 * d['displacement']:.2f} % of the distance travelled (once > 1 um)")
