@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import math
 from pathlib import Path
 
 import numpy as np
@@ -29,7 +28,7 @@ import numpy as np
 from foamrbc import layout
 from foamrbc.case import make_case
 from foamrbc.cli import main as cli
-from foamrbc.post.derived import poiseuille_resistance
+from foamrbc.post.derived import mean_plasma_velocity, poiseuille_resistance
 from foamrbc.post.steps_csv import solver_wall_time
 from foamrbc.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
@@ -94,7 +93,7 @@ def summary(case: Path, scene: dict) -> None:
     win = layout.window(scene)
     shift = col("camera_shift_m") if "camera_shift_m" in rows[0] else np.zeros(len(rows))
     excess = col("resistance_Pa_s_m3") - poiseuille_resistance(scene, win.x_min + shift, win.x_max + shift)
-    u_mean = col("flow_rate_m3_s") / (math.pi * np.array([profile.radius(v * UM) for v in x]) ** 2)
+    u_mean = mean_plasma_velocity(scene, col("flow_rate_m3_s"), x * UM)
     wall = solver_wall_time(rows)
     remeshes = remesh_count(case)
     print(f"{case}: {len(rows)} steps to t = {rows[-1]['time_s']} s, x {x[0]:.1f} -> {x[-1]:.1f} um, "
