@@ -13,10 +13,12 @@ Description
     positions of their points (membraneSolid). Each step is backward Euler in
     the membrane positions, x^{n+1} = x^n + dt u^{n+1}, solved by outer
     iterations that re-evaluate tau_el at the provisional positions, with an
-    implicit elastic viscosity and SIMPLEC pressure-velocity coupling.
+    implicit elastic viscosity and SIMPLEC pressure-velocity coupling; the
+    outer iterations are Anderson-accelerated (andersonAcceleration).
 
-    Steps that fail to converge are retried with half the step; steps that
-    converge quickly grow it. The run stops cleanly, after writing, when the
+    Steps that fail to converge are retried with a larger elastic viscosity,
+    then with half the step; a step that folds the mesh is retried once with
+    half the step; steps that converge quickly grow it. The run stops cleanly, after writing, when the
     mesh quality crosses the thresholds (the run loop then remeshes) or when
     the solution diverges; postProcessing/rbcFoam/status says why.
 \*---------------------------------------------------------------------------*/
@@ -31,6 +33,7 @@ Description
 #include "redCellSpecies.H"
 #include "reconstructFlux.H"
 #include "elasticForceFlux.H"
+#include "andersonAcceleration.H"
 #include "polyMeshTools.H"
 #include "volPointInterpolation.H"
 #include "unitConversion.H"
@@ -71,6 +74,63 @@ bool finiteField(const volVectorField& U, const volScalarField& p, scalar veloci
     return true;
 }
 
+//- The outer iteration's state as one vector, for its Anderson acceleration:
+//  cell velocities, cell pressures, face fluxes (internal and boundary)
+scalarField packState
+(
+    const volVectorField& U, const volScalarField& p, const surfaceScalarField& phi
+)
+{
+    label n = 3*U.size() + p.size() + phi.size();
+    for (const auto& pf : phi.boundaryField()) n += pf.size();
+    scalarField state(n);
+    label i = 0;
+    for (const vector& u : U.primitiveField())
+    {
+        state[i++] = u.x(); state[i++] = u.y(); state[i++] = u.z();
+    }
+    for (const scalar v : p.primitiveField()) state[i++] = v;
+    for (const scalar v : phi.primitiveField()) state[i++] = v;
+    for (const auto& pf : phi.boundaryField())
+    {
+        for (const scalar v : pf) state[i++] = v;
+    }
+    return state;
+}
+
+void unpackState
+(
+    const scalarField& state, volVectorField& U, volScalarField& p, surfaceScalarField& phi
+)
+{
+    label i = 0;
+    for (vector& u : U.primitiveFieldRef())
+    {
+        u.x() = state[i++]; u.y() = state[i++]; u.z() = state[i++];
+    }
+    for (scalar& v : p.primitiveFieldRef()) v = state[i++];
+    for (scalar& v : phi.primitiveFieldRef()) v = state[i++];
+    for (auto& pf : phi.boundaryFieldRef())
+    {
+        for (scalar& v : pf) v = state[i++];
+    }
+    U.correctBoundaryConditions();
+    p.correctBoundaryConditions();
+}
+
+//- The velocity change of an outer iteration, the residual the acceleration fits
+scalarField velocityResidual(const volVectorField& U, const volVectorField& Uprev)
+{
+    scalarField r(3*U.size());
+    label i = 0;
+    forAll(U, celli)
+    {
+        const vector d(U[celli] - Uprev[celli]);
+        r[i++] = d.x(); r[i++] = d.y(); r[i++] = d.z();
+    }
+    return r;
+}
+
 } // End anonymous namespace
 
 
@@ -104,6 +164,8 @@ int main(int argc, char *argv[])
         const pointField points0(mesh.points());
         const volVectorField U0("U0", U);
         const volScalarField p0("p0", p);
+        const surfaceScalarField phi0("phi0", phi);
+        const volVectorField displacement0("displacement0", motion.smoothedDisplacement());
 
         // Land on the end time: a last step of up to 1.5 deltaT rather than
         // stopping short of it (Time::run stops within half a step)
@@ -126,6 +188,7 @@ int main(int argc, char *argv[])
         bool converged = false;
         label outer = 0;
         label nInverted = 0;
+        acceleration.reset();
         for (outer = 1; outer <= nOuterMax; ++outer)
         {
             p.storePrevIter();
@@ -195,6 +258,21 @@ int main(int argc, char *argv[])
             {
                 converged = true;
                 break;
+            }
+            if (acceleration.active())
+            {
+                // The stress was not updated where the provisional positions
+                // fold: the map jumped, and the history no longer describes it
+                if (nInverted)
+                {
+                    acceleration.reset();
+                }
+                else
+                {
+                    scalarField state(packState(U, p, phi));
+                    acceleration.extrapolate(velocityResidual(U, Uprev), state);
+                    unpackState(state, U, p, phi);
+                }
             }
         }
 
@@ -298,13 +376,47 @@ int main(int argc, char *argv[])
                 mesh, mesh.points(), mesh.faceCentres(), mesh.faceAreas(), mesh.cellCentres()
             )
         );
+        const scalar maxNonOrthStep =
+            radToDeg(::acos(min(1.0, max(-1.0, gMin(SubField<scalar>(cosOrtho, mesh.nInternalFaces()))))));
+        const scalar maxSkewStep = gMax(skew);
+
+        // A step that folds the mesh is retried once with half the step before
+        // the run stops for remeshing: at the cells' start-up the rear's
+        // concavity forms in a few ms, and a step above ~5e-4 s there turns
+        // a 53 deg mesh into a 177 deg one in one step (capillary-5, with or
+        // without acceleration), where half that step keeps it at 54 deg.
+        // Gradual degradation fails the retry too and is remeshed as before.
+        if
+        (
+            (maxNonOrthStep > maxNonOrth || maxSkewStep > maxSkew)
+         && adaptive && !qualityRetried && 0.5*runTime.deltaTValue() >= minDeltaT
+        )
+        {
+            const scalar dt = runTime.deltaTValue();
+            mesh.movePoints(points0);
+            F.primitiveFieldRef() = Fn;
+            F.correctBoundaryConditions();
+            U = U0;
+            p = p0;
+            phi = phi0;
+            motion.smoothedDisplacement() = displacement0;
+            runTime.setTime(t0, index0);
+            runTime.setDeltaT(0.5*dt);
+            qualityRetried = true;
+            holdDeltaT = relaxElasticViscosityAfter;
+            Info<< "    the step took the mesh to max non-orthogonality " << maxNonOrthStep
+                << ", max skewness " << maxSkewStep << "; retrying with deltaT = "
+                << 0.5*dt << endl;
+            continue;
+        }
+        qualityRetried = false;
+
         #include "speciesEqn.H"
 
         info.deltaT = runTime.deltaTValue();
         info.outerIterations = outer;
-        info.maxNonOrthogonality =
-            radToDeg(::acos(min(1.0, max(-1.0, gMin(SubField<scalar>(cosOrtho, mesh.nInternalFaces()))))));
-        info.maxSkewness = gMax(skew);
+        info.maxNonOrthogonality = maxNonOrthStep;
+        info.maxSkewness = maxSkewStep;
         info.flowRate =
             outletPatch >= 0 ? measures.revolution()*gSum(phi.boundaryField()[outletPatch]) : 0;
         info.wallTime = runTime.elapsedClockTime();
@@ -358,7 +470,12 @@ int main(int argc, char *argv[])
             factorJustRelaxed = true;
         }
 
-        if (adaptive && outer < growBelow)
+        // after a step that folded the mesh, hold the step for a while
+        if (holdDeltaT > 0)
+        {
+            --holdDeltaT;
+        }
+        else if (adaptive && outer < growBelow)
         {
             runTime.setDeltaT(min(1.25*runTime.deltaTValue(), maxDeltaT));
         }

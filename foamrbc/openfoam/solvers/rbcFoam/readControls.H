@@ -32,6 +32,11 @@ scalar elasticViscosityFactor = elasticViscosityFactor0;
 label stepsSinceFactorChange = 0;
 label factorRelaxWait = relaxElasticViscosityAfter;
 bool factorJustRelaxed = false;
+// Anderson acceleration of the outer iterations: the number of earlier
+// iterates combined (0: plain fixed-point iteration). Measured in the seed's
+// 3 um throat and on the straight part: see andersonAcceleration.H and
+// docs/rbcFoam.md
+andersonAcceleration acceleration(rbcDict.getOrDefault<label>("andersonDepth", 0));
 const bool conserveVolume = rbcDict.getOrDefault<bool>("conserveVolume", true);
 // keep every membrane cell's volume (membraneCellVolumes says why)
 const bool conserveMembraneCells = rbcDict.getOrDefault<bool>("conserveMembraneCells", true);
@@ -44,3 +49,7 @@ const bool adaptive = runTime.controlDict().getOrDefault<bool>("adjustTimeStep",
 const scalar maxDeltaT = runTime.controlDict().getOrDefault<scalar>("maxDeltaT", GREAT);
 const scalar minDeltaT = runTime.controlDict().getOrDefault<scalar>("minDeltaT", 1e-9);
 const label growBelow = runTime.controlDict().getOrDefault<label>("growBelowIterations", 60);
+// a step that takes the mesh across the quality limits is retried once with
+// half the step, which is then held for relaxElasticViscosityAfter steps
+bool qualityRetried = false;
+label holdDeltaT = 0;

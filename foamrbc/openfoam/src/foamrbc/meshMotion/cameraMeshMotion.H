@@ -130,6 +130,8 @@ public:
 
     //- New mesh points for the given membrane positions
     virtual tmp<pointField> newPoints(const pointField& membranePositions);
+
+    virtual volVectorField& smoothedDisplacement() { return bearing_; }
 };
 
 } // End namespace Foam

@@ -120,6 +120,12 @@ public:
 
     //- New mesh points for the given membrane point positions
     virtual tmp<pointField> newPoints(const pointField& membranePositions);
+
+    //- The smoothed displacement field newPoints solves for. Its
+    //  non-orthogonal correction is lagged (taken from the field's current
+    //  values), so the fluid mesh of a step depends slightly on the field
+    //  it starts from: a step that is retried restores it
+    virtual volVectorField& smoothedDisplacement() { return cellDisplacement_; }
 };
 
 } // End namespace Foam

@@ -1,0 +1,124 @@
+"""rbcFoam's step: Anderson-accelerated outer iterations, and the retry of a step that folds the mesh.
+
+The acceleration (`andersonDepth` in RBC, 5 in the template) changes how the outer iterations reach
+a step's solution, not the solution: with fixed steps the accelerated and the plain iterations must
+give the same series to within the convergence tolerance, in fewer iterations. A step that takes the
+mesh across the quality limits is retried once with half the step before the run stops to remesh
+(docs/rbcFoam.md, "How it stops").
+"""
+
+from __future__ import annotations
+
+import csv
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from foamrbc.case import make_case
+from foamrbc.foam import build, run_program
+from foamrbc.foam.build import built_env
+from foamrbc.scene import load_scene, resolve
+from foamrbc.verification.controls import set_rbc_controls
+
+pytestmark = [pytest.mark.openfoam, pytest.mark.build,
+              pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
+
+
+def _smoke(end_s: float, dt_s: float, adaptive: bool, **quality) -> dict:
+    raw = load_scene("smoke")
+    base_dir = raw.pop("_base_dir", None)
+    raw["physics"]["frame"] = "camera"
+    raw["time"].update({"end_s": end_s, "dt_s": dt_s, "max_dt_s": dt_s, "adaptive": adaptive,
+                        "write_interval_s": end_s})
+    raw.setdefault("quality", {}).update(quality)
+    return resolve(raw, base_dir=base_dir)
+
+
+def _rows(case: Path) -> list[dict[str, float]]:
+    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
+        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+
+
+def _run_solver(case: Path) -> str:
+    run_program("rbcFoam", case, env=built_env(), log_name="log.rbcFoam", check=False)
+    return (case / "log.rbcFoam").read_text()
+
+
+def _cell_velocities(path: Path) -> np.ndarray:
+    text = path.read_text()
+    m = re.search(r"internalField\s+nonuniform\s+List<vector>\s*(\d+)\s*\(", text)
+    assert m, path
+    body = text[m.end():]
+    values = re.findall(r"\(([^()]*)\)", body)[: int(m.group(1))]
+    return np.array([[float(x) for x in v.split()] for v in values])
+
+
+def test_accelerated_outer_iterations_give_the_same_steps_in_fewer_iterations(tmp_path):
+    build(progress=lambda *_: None)
+    scene = _smoke(end_s=2e-3, dt_s=2e-4, adaptive=False)
+    cases = {}
+    for depth in (0, 5):
+        case = tmp_path / f"depth-{depth}"
+        make_case(scene, case, progress=lambda *_: None)
+        set_rbc_controls(case, {"andersonDepth": depth})
+        log = _run_solver(case)
+        assert "end time reached" in log
+        cases[depth] = case
+    plain, accelerated = _rows(cases[0]), _rows(cases[5])
+    assert len(plain) == len(accelerated) == 10
+    # Each step stops once the velocity change of an iteration is below 1e-6 (max|U| + U_scale);
+    # for a linear iteration contracting by rho ~0.9 (measured) the iterate is then within
+    # rho/(1 - rho) x 1e-6 ~ 1e-5 of the step's solution, in either run: 3e-5 leaves room for the
+    # ten steps' positions to carry it
+    u_plain = _cell_velocities(cases[0] / "0.002" / "U")
+    u_accel = _cell_velocities(cases[5] / "0.002" / "U")
+    scale = np.abs(u_plain).max() + 5e-4
+    assert np.abs(u_accel - u_plain).max() / scale < 3e-5
+    for a, b in zip(plain, accelerated):
+        assert b["aspect_ratio_0"] == pytest.approx(a["aspect_ratio_0"], rel=3e-5)
+        assert b["centroid_x_m_0"] == pytest.approx(a["centroid_x_m_0"], rel=3e-5)
+    # the acceleration must earn its place
+    assert sum(r["outer_iterations"] for r in accelerated) < 0.8 * sum(r["outer_iterations"] for r in plain)
+
+
+def _first_step(root: Path, dt: float) -> dict[str, float]:
+    case = root / f"one-step-{dt:g}"
+    make_case(_smoke(end_s=dt, dt_s=dt, adaptive=True), case, progress=lambda *_: None)
+    assert "end time reached" in _run_solver(case)
+    return _rows(case)[0]
+
+
+def test_a_step_that_crosses_the_quality_limit_is_retried_once_with_half_the_step(tmp_path):
+    # The smoke cell's start-up, camera frame: a first step of 4e-4 s takes the mesh to ~40 deg,
+    # one of 2e-4 s to ~34 deg. With the limit between the two, the 4e-4 s step must be retried
+    # with half the step and go on from there, not stop to remesh.
+    build(progress=lambda *_: None)
+    dt = 4e-4
+    full, half = _first_step(tmp_path, dt), _first_step(tmp_path, dt / 2)
+    assert half["max_non_orthogonality_deg"] < full["max_non_orthogonality_deg"]
+    limit = 0.5 * (half["max_non_orthogonality_deg"] + full["max_non_orthogonality_deg"])
+
+    case = tmp_path / "retried"
+    make_case(_smoke(end_s=2 * dt, dt_s=dt, adaptive=True, max_non_orthogonality_deg=limit), case,
+              progress=lambda *_: None)
+    log = _run_solver(case)
+    retries = re.findall(r"the step took the mesh to max non-orthogonality ([0-9.e+-]+).*retrying "
+                         r"with deltaT = ([0-9.e+-]+)", log)
+    assert retries, log[-2000:]
+    assert float(retries[0][0]) == pytest.approx(full["max_non_orthogonality_deg"], rel=1e-6)
+    assert float(retries[0][1]) == pytest.approx(dt / 2, rel=1e-12)
+    rows = _rows(case)
+    assert rows[0]["dt_s"] == pytest.approx(dt / 2, rel=1e-12)
+    assert rows[0]["max_non_orthogonality_deg"] == pytest.approx(half["max_non_orthogonality_deg"], rel=1e-6)
+    # the step is then held (no growth back to the one that folded), and every recorded step is
+    # within the limit except a last one the run stopped on to remesh (a retry that failed too)
+    assert all(r["dt_s"] <= dt / 2 * (1 + 1e-12) for r in rows)
+    status = (case / "postProcessing" / "rbcFoam" / "status").read_text()
+    within = [r["max_non_orthogonality_deg"] <= limit for r in rows]
+    if "remesh" in status:
+        assert all(within[:-1]) and not within[-1]
+    else:
+        assert all(within) and "end time reached" in status
