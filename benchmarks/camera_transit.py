@@ -28,7 +28,7 @@ import numpy as np
 from foamrbc import layout
 from foamrbc.case import make_case
 from foamrbc.cli import main as cli
-from foamrbc.post.derived import mean_plasma_velocity, poiseuille_resistance
+from foamrbc.post.derived import mean_plasma_velocity, poiseuille_resistance, window_ends
 from foamrbc.post.steps_csv import solver_wall_time
 from foamrbc.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
@@ -90,9 +90,9 @@ def summary(case: Path, scene: dict) -> None:
     profile = layout.capillary_profile(scene)
     # what the cells add to the window's resistance: (p_in - p_out)/Q less the plasma-only
     # Poiseuille resistance of the same window (for 0 cells the excess is 0 by definition)
-    win = layout.window(scene)
-    shift = col("camera_shift_m") if "camera_shift_m" in rows[0] else np.zeros(len(rows))
-    excess = col("resistance_Pa_s_m3") - poiseuille_resistance(scene, win.x_min + shift, win.x_max + shift)
+    recorded = {name: col(name) for name in ("camera_shift_m", "window_length_m") if name in rows[0]}
+    inlet, outlet = window_ends(scene, recorded if recorded else {"camera_shift_m": np.zeros(len(rows))})
+    excess = col("resistance_Pa_s_m3") - poiseuille_resistance(scene, inlet, outlet)
     u_mean = mean_plasma_velocity(scene, col("flow_rate_m3_s"), x * UM)
     wall = solver_wall_time(rows)
     remeshes = remesh_count(case)

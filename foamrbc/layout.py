@@ -89,12 +89,18 @@ def window(scene: dict) -> Window:
     cap = scene["capillary"]
     if scene["physics"]["frame"] == "ale" or scene["cells"]["count"] == 0:
         return Window(cap["start_um"] * UM, cap["end_um"] * UM)
-    shape = cell_shape(scene)
     centres = cell_centres(scene)
-    half = shape.thickness_max() / 2
-    up = (scene["mesh"]["upstream_margin_um"] or 2 * shape.diameter / UM) * UM
-    down = (scene["mesh"]["downstream_margin_um"] or 2 * shape.diameter / UM) * UM
-    return Window(centres[0] - half - up, centres[-1] + half + down)
+    half = cell_shape(scene).thickness_max() / 2
+    return window_around(scene, centres[0] - half, centres[-1] + half)
+
+
+def window_around(scene: dict, x_rear: float, x_front: float) -> Window:
+    """The camera window for cells spanning [x_rear, x_front]: the scene's margins on either side
+    (``mesh.upstream_margin_um``, ``mesh.downstream_margin_um``; default two cell diameters)."""
+    diameter = cell_shape(scene).diameter
+    up = scene["mesh"]["upstream_margin_um"] * UM if scene["mesh"]["upstream_margin_um"] else 2 * diameter
+    down = scene["mesh"]["downstream_margin_um"] * UM if scene["mesh"]["downstream_margin_um"] else 2 * diameter
+    return Window(x_rear - up, x_front + down)
 
 
 def check_geometry(scene: dict) -> None:

@@ -212,9 +212,12 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
 
     win = layout.window(scene)
     if is_camera(scene):
-        # the camera window is where the camera is now: the scene's window carried by the
-        # translation, i.e. between the current inlet and outlet planes (they stay planar)
-        win = layout.Window(float(points[:, 0].min()), float(points[:, 0].max()))
+        # the camera window is where the cells are now, with the scene's margins around them: the
+        # cells of a train drift apart and together as they speed up and slow down in a varying
+        # radius (capillary-3's front cell ran 16 um ahead into the 5.5 um minimum, to the outlet),
+        # so the window is refit to them rather than carried along at its first length
+        win = layout.window_around(scene, min(float(c.outer[:, 0].min()) for c in contours),
+                                   max(float(c.outer[:, 0].max()) for c in contours))
     mesh_cfg = scene["mesh"]
 
     def mesh_around(surfaces):

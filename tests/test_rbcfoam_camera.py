@@ -199,6 +199,10 @@ def test_camera_fits_a_narrowing_wall_and_holds_the_flow_rate(tmp_path):
     win = layout.window(scene)
     table_x, table_r = _camera_profile(case)
     shifts = {round(row["time_s"], 9): row["camera_shift_m"] for row in rows}
+    lengths = {round(row["time_s"], 9): row["window_length_m"] for row in rows}
+    remeshes = case / "postProcessing" / "rbcFoam" / "remeshes.csv"
+    first_remesh = min((float(line.split(",")[0]) for line in remeshes.read_text().splitlines()[1:]),
+                       default=math.inf) if remeshes.exists() else math.inf
     written = list(_written_meshes(case))
     assert len(written) >= 4  # 1, 2, 3, 4 ms and the time of any remesh
     moved = 0.0
@@ -211,10 +215,13 @@ def test_camera_fits_a_narrowing_wall_and_holds_the_flow_rate(tmp_path):
         # and on the scene's analytic R(x) to the table's linear interpolation, R'' h^2 / 8 with
         # h = 0.1 um and |R''| < 2e3 /m here: < 3e-12 m
         np.testing.assert_allclose(r, profile.radius(x), rtol=0, atol=1e-11)
-        # the ends are planes carried by the camera: the scene's window translated by the shift
-        shift = shifts[round(time_s, 9)]
+        # the ends are planes carried by the camera: the scene's window translated by the shift,
+        # as long as the recorded length (a remesh refits the window to the cell)
+        shift, length = shifts[round(time_s, 9)], lengths[round(time_s, 9)]
         np.testing.assert_allclose(points[inlet, 0], win.x_min + shift, rtol=0, atol=1e-15)
-        np.testing.assert_allclose(points[outlet, 0], win.x_max + shift, rtol=0, atol=1e-15)
+        np.testing.assert_allclose(points[outlet, 0], win.x_min + shift + length, rtol=0, atol=2e-15)
+        if time_s < first_remesh:
+            assert length == pytest.approx(win.length, rel=1e-12)
         moved = max(moved, float(np.abs(r - profile.radius(x - shift)).max()))
         outlet_r.append(np.hypot(points[outlet, 1], points[outlet, 2]).max())
     # the wall did move: the window travelled ~5 um and the radii at the same camera-frame position

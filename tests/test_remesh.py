@@ -77,3 +77,41 @@ def test_remesh_keeps_a_deformed_membrane_band_node_for_node(tmp_path):
         i = int(np.argmin(np.linalg.norm(points[band] - new.points[p], axis=1)))
         np.testing.assert_allclose(reference[p], mesh.points[band[i]], atol=1e-15)
     assert read_internal_field(now / "U", n_cells=new.n_cells).shape == (new.n_cells, 3)
+
+
+def test_a_camera_remesh_refits_the_window_to_where_the_cells_are(tmp_path):
+    # A train's cells drift relative to the window's centre in a varying radius; a remesh makes
+    # the window the cells' extent plus the scene's margins again (layout.window_around). Here the
+    # smoke cell is carried 2 um downstream inside an unchanged window: the new window follows it.
+    from foamrbc import layout
+    from foamrbc.scene import resolve
+
+    raw = load_scene("smoke")
+    base_dir = raw.pop("_base_dir", None)
+    raw["physics"]["frame"] = "camera"
+    scene = resolve(raw, base_dir=base_dir)
+    case = tmp_path / "smoke-camera"
+    make_case(scene, case, progress=lambda *_: None)
+    mesh = read_polymesh(case / "constant" / "polyMesh")
+    write_vector_list(case / "constant" / "pointReference", "pointReference", mesh.points)
+    cell = np.union1d(zone_points(mesh, "membrane_0"), zone_points(mesh, "cytosol_0"))
+    points = mesh.points.copy()
+    points[cell, 0] += 2e-6
+    now = case / "0.0001"
+    (now / "polyMesh").mkdir(parents=True)
+    text = (case / "constant" / "polyMesh" / "points").read_text()
+    head = text.split("(\n", 1)[0]
+    rows = "\n".join(f"({x:.17g} {y:.17g} {z:.17g})" for x, y, z in points)
+    (now / "polyMesh" / "points").write_text(head + "(\n" + rows + "\n)\n")
+    for name in ("U", "p"):
+        shutil.copyfile(case / "0" / name, now / name)
+
+    band = zone_points(mesh, "membrane_0")
+    expected = layout.window_around(scene, points[band, 0].min(), points[band, 0].max())
+    before = layout.window(scene)
+    assert expected.x_min == pytest.approx(before.x_min + 2e-6, abs=0.05e-6)  # the cell's extent moved
+
+    remesh(case, scene, "0.0001", "test")
+    new = read_polymesh(case / "constant" / "polyMesh")
+    assert new.points[:, 0].min() == pytest.approx(expected.x_min, abs=1e-12)
+    assert new.points[:, 0].max() == pytest.approx(expected.x_max, abs=1e-12)

@@ -150,6 +150,25 @@ def test_mean_plasma_velocity_and_poiseuille_resistance_of_a_straight_capillary(
                                (res.steps["p_inlet_Pa"] - res.steps["p_outlet_Pa"]) / res.steps["flow_rate_m3_s"])
 
 
+def test_camera_window_ends_follow_the_recorded_shift_and_length():
+    # a remesh refits the camera window to the cells: the Poiseuille resistance of "the same
+    # window" must use the recorded length, and the scene's where an older line has none (nan)
+    from foamrbc import layout
+    from foamrbc.post.derived import poiseuille_resistance, window_ends
+
+    scene = load_scene("smoke")
+    win = layout.window(scene)
+    shift = np.array([0.0, 1e-6, 2e-6])
+    inlet, outlet = window_ends(scene, {"camera_shift_m": shift,
+                                        "window_length_m": np.array([np.nan, win.length, 30e-6])})
+    np.testing.assert_allclose(inlet, win.x_min + shift, rtol=0, atol=1e-18)
+    np.testing.assert_allclose(outlet - inlet, [win.length, win.length, 30e-6], rtol=1e-12)
+    r = scene["capillary"]["radius_um"] * 1e-6
+    mu = scene["fluid"]["plasma_viscosity_Pa_s"]
+    np.testing.assert_allclose(poiseuille_resistance(scene, inlet, outlet),
+                               8 * mu * (outlet - inlet) / (np.pi * r**4), rtol=1e-9)
+
+
 def test_several_cases_share_the_axes(case, tmp_path):
     other = tmp_path / "other"
     shutil.copytree(case, other)

@@ -93,13 +93,29 @@ def poiseuille_resistance(scene: dict, x_min_m: np.ndarray, x_max_m: np.ndarray)
 
 def window_bounds(results: Results, camera_position_m: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
     """Lab-frame ends of the meshed window at each step: fixed, or carried by the camera."""
+    if "camera_shift_m" in results.steps:
+        return window_ends(results.scene, results.steps)
     win = layout.window(results.scene)
     shift = np.zeros(results.n_steps)
-    if "camera_shift_m" in results.steps:
-        shift = results.steps["camera_shift_m"]  # recorded by rbcFoam: the inlet's lab x - its initial x
-    elif camera_position_m is not None:
+    if camera_position_m is not None:
         shift = camera_position_m - camera_position_m[0]
     return win.x_min + shift, win.x_max + shift
+
+
+def window_ends(scene: dict, steps) -> tuple[np.ndarray, np.ndarray]:
+    """Lab-frame inlet and outlet x of a camera window at each step, from rbcFoam's record.
+
+    ``camera_shift_m`` is the inlet's lab x less the scene's initial inlet; ``window_length_m`` the
+    outlet's distance from it, which a remesh changes when it refits the window to the cells (steps
+    recorded before that column existed have nan there: the scene's window length).
+    """
+    win = layout.window(scene)
+    inlet = win.x_min + np.asarray(steps["camera_shift_m"], dtype=float)
+    length = np.full(len(inlet), win.x_max - win.x_min)
+    if "window_length_m" in steps:
+        recorded = np.asarray(steps["window_length_m"], dtype=float)
+        length = np.where(np.isfinite(recorded), recorded, length)
+    return inlet, inlet + length
 
 
 def _drift(values: np.ndarray) -> np.ndarray:

@@ -63,6 +63,7 @@ DESCRIPTIONS = {
     "camera_position_m": "camera position m_c (lab frame)",
     "camera_velocity_m_s": "camera velocity U_c = dm_c/dt",
     "camera_shift_m": "axial translation of the camera window from the scene's initial window (lab frame)",
+    "window_length_m": "axial length of the camera window, outlet x - inlet x (a remesh refits it to the cells)",
     "centroid_x_m": "volume-weighted axial centroid of membrane_k + cytosol_k",
     "velocity_x_m_s": "volume-weighted mean axial velocity of membrane_k + cytosol_k",
     "length_m": "axial extent L of the membrane",

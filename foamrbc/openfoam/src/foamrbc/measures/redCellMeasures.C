@@ -73,7 +73,7 @@ void Foam::redCellMeasures::open()
         << "membrane_cell_volume_error,membrane_hourglass_m,elastic_viscosity_factor";
     if (camera_)
     {
-        header << ",camera_position_m,camera_velocity_m_s,camera_shift_m";
+        header << ",camera_position_m,camera_velocity_m_s,camera_shift_m,window_length_m";
     }
     for (label k = 0; k < solid_.nRedCells(); ++k)
     {
@@ -191,7 +191,8 @@ void Foam::redCellMeasures::write
         << ',' << info.elasticViscosityFactor;
     if (camera_)
     {
-        os  << ',' << info.cameraPosition << ',' << info.cameraVelocity << ',' << info.cameraShift;
+        os  << ',' << info.cameraPosition << ',' << info.cameraVelocity << ',' << info.cameraShift
+            << ',' << info.windowLength;
     }
 
     const pointField& pts = mesh_.points();

@@ -47,6 +47,9 @@ struct stepInfo
     scalar cameraPosition = 0;
     scalar cameraVelocity = 0;
     scalar cameraShift = 0;
+    //- Camera frame only: outlet x - inlet x (a remesh refits the window
+    //  to the cells, so it can change there)
+    scalar windowLength = 0;
     //- Relative volume restored per red cell this step (s^3 - 1)
     scalarList volumeCorrection;
     //- Values of the columns added by redCellMeasures::addColumns

@@ -178,6 +178,13 @@ void Foam::cameraMeshMotion::record
     info.cameraPosition = position(mesh_.points());
     info.cameraVelocity = (info.cameraPosition - position(pointsStart))/dt;
     info.cameraShift = windowShift(mesh_.points());
+    scalar outlet = -GREAT;
+    for (const point& pt : mesh_.points())
+    {
+        outlet = max(outlet, pt.x());
+    }
+    info.windowLength =
+        returnReduce(outlet, maxOp<scalar>()) - (windowStart_ + info.cameraShift);
 }
 
 
