@@ -313,7 +313,11 @@ def make_shell_case(case, *, stretch: float | None = None, pressure: float | Non
     for key, value in (("nOuterCorrectors", 40), ("outerTolerance", repr(tolerance)),
                        ("residualTolerance", repr(residual)), ("velocityScale", f"{velocity_scale:.6g}")):
         _set_entry(fv, key, value)
-    set_rbc_controls(case, {"elasticViscosityFactor": repr(float(elastic_viscosity_factor))})
+    # The plain outer iteration: judged by the velocity change alone (the residuals have a floor
+    # here), the Anderson-accelerated one lets the shell's rigid translation, a mode nothing
+    # elastic holds, wander: at 30 % its centre moved 18.6 nm in 30 ms against 0.03 nm (the
+    # radius itself was as good, 0.25 % against 0.37 % from exact)
+    set_rbc_controls(case, {"elasticViscosityFactor": repr(float(elastic_viscosity_factor)), "andersonDepth": 0})
 
     return ShellCase(case=case, pressure_Pa=float(pressure), exact_outer_radius_m=exact, layers=layers,
                      angular_cells=mesh.info["structured"][1], n_cells=summary["n_cells"],

@@ -498,6 +498,21 @@ int main(int argc, char *argv[])
         {
             runTime.setDeltaT(min(1.25*runTime.deltaTValue(), maxDeltaT));
         }
+        // Time::run ends the loop within half a step of the end time, before
+        // the landing above could act: a grown step would stop the run short
+        // of it (the 5 um constriction ended at 14.93 of 15 ms)
+        {
+            const scalar remaining = runTime.endTime().value() - runTime.value();
+            // (less than 1e-9 of the end time left is a landed step's round-off)
+            if
+            (
+                remaining > 1e-9*runTime.endTime().value()
+             && remaining < 1.5*runTime.deltaTValue()
+            )
+            {
+                runTime.setDeltaT(remaining, false);
+            }
+        }
     }
 
     // The end time is a write time only if it is a whole number of write

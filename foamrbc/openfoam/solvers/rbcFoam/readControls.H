@@ -37,6 +37,16 @@ bool factorJustRelaxed = false;
 // 3 um throat and on the straight part: see andersonAcceleration.H and
 // docs/rbcFoam.md
 andersonAcceleration acceleration(rbcDict.getOrDefault<label>("andersonDepth", 0));
+if (acceleration.active() && residualTolerance > 1e-4)
+{
+    // judged by the velocity change alone, the accelerated iteration can stop
+    // with a mode nothing restores (a rigid translation) off by the tolerance
+    WarningInFunction
+        << "andersonDepth > 0 with residualTolerance " << residualTolerance
+        << ": the outer iterations are judged by the velocity change alone;"
+        << " keep residualTolerance <= 1e-4 with the acceleration, or set"
+        << " andersonDepth 0" << endl;
+}
 const bool conserveVolume = rbcDict.getOrDefault<bool>("conserveVolume", true);
 // keep every membrane cell's volume (membraneCellVolumes says why)
 const bool conserveMembraneCells = rbcDict.getOrDefault<bool>("conserveMembraneCells", true);
