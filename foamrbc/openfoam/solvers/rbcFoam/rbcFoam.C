@@ -404,10 +404,15 @@ int main(int argc, char *argv[])
         // concavity forms in a few ms, and a step above ~5e-4 s there turns
         // a 53 deg mesh into a 177 deg one in one step (capillary-5, with or
         // without acceleration), where half that step keeps it at 54 deg.
-        // Gradual degradation fails the retry too and is remeshed as before.
+        // Only a jump is retried: a mesh that degrades by a degree or so per
+        // step is remeshed as before (retried, it crept along the limit with
+        // ever smaller steps: oxygen-6.5 went from 1e-3 to 1e-4 s).
+        const bool qualityJumped =
+            maxNonOrthStep - lastMaxNonOrth > foldJumpNonOrth
+         || maxSkewStep - lastMaxSkew > foldJumpSkewness;
         if
         (
-            (maxNonOrthStep > maxNonOrth || maxSkewStep > maxSkew)
+            (maxNonOrthStep > maxNonOrth || maxSkewStep > maxSkew) && qualityJumped
          && adaptive && !qualityRetried && 0.5*runTime.deltaTValue() >= minDeltaT
         )
         {
@@ -429,6 +434,8 @@ int main(int argc, char *argv[])
             continue;
         }
         qualityRetried = false;
+        lastMaxNonOrth = maxNonOrthStep;
+        lastMaxSkew = maxSkewStep;
 
         #include "speciesEqn.H"
 

@@ -59,7 +59,15 @@ const bool adaptive = runTime.controlDict().getOrDefault<bool>("adjustTimeStep",
 const scalar maxDeltaT = runTime.controlDict().getOrDefault<scalar>("maxDeltaT", GREAT);
 const scalar minDeltaT = runTime.controlDict().getOrDefault<scalar>("minDeltaT", 1e-9);
 const label growBelow = runTime.controlDict().getOrDefault<label>("growBelowIterations", 60);
-// a step that takes the mesh across the quality limits is retried once with
-// half the step, which is then held for relaxElasticViscosityAfter steps
+// a step that takes the mesh across the quality limits with a jump (a rise of
+// more than these in one step; the first step of a run always counts) is
+// retried once with half the step, which is then held for
+// relaxElasticViscosityAfter steps. Measured jumps: 63 -> 72 deg in the 3 um
+// throat, 53 -> 178 deg at the five cells' start-up; wear at the limit in
+// oxygen-6.5's throat 0.7-4 deg per step
+const scalar foldJumpNonOrth = rbcDict.getOrDefault<scalar>("foldJumpNonOrthogonality", 5);
+const scalar foldJumpSkewness = rbcDict.getOrDefault<scalar>("foldJumpSkewness", 0.5);
 bool qualityRetried = false;
 label holdDeltaT = 0;
+scalar lastMaxNonOrth = -GREAT;
+scalar lastMaxSkew = -GREAT;
