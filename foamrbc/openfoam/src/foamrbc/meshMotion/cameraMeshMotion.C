@@ -157,14 +157,20 @@ Foam::scalar Foam::cameraMeshMotion::windowShift(const pointField& points) const
 }
 
 
-bool Foam::cameraMeshMotion::reachedEnd(const pointField& points) const
+Foam::scalar Foam::cameraMeshMotion::outletPosition(const pointField& points) const
 {
     scalar outlet = -GREAT;
     for (const point& pt : points)
     {
         outlet = max(outlet, pt.x());
     }
-    return returnReduce(outlet, maxOp<scalar>()) >= capillaryEnd_;
+    return returnReduce(outlet, maxOp<scalar>());
+}
+
+
+bool Foam::cameraMeshMotion::reachedEnd(const pointField& points) const
+{
+    return outletPosition(points) >= capillaryEnd_;
 }
 
 
@@ -178,13 +184,7 @@ void Foam::cameraMeshMotion::record
     info.cameraPosition = position(mesh_.points());
     info.cameraVelocity = (info.cameraPosition - position(pointsStart))/dt;
     info.cameraShift = windowShift(mesh_.points());
-    scalar outlet = -GREAT;
-    for (const point& pt : mesh_.points())
-    {
-        outlet = max(outlet, pt.x());
-    }
-    info.windowLength =
-        returnReduce(outlet, maxOp<scalar>()) - (windowStart_ + info.cameraShift);
+    info.windowLength = outletPosition(mesh_.points()) - (windowStart_ + info.cameraShift);
 }
 
 

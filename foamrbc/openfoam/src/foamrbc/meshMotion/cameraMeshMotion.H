@@ -116,6 +116,9 @@ public:
     scalar windowShift(const pointField& points) const;
 
     //- Axial extent of the capillary profile [m]
+    //- Lab x of the window's outlet: the largest x of the given points
+    scalar outletPosition(const pointField& points) const;
+
     //- Whether the window's outlet has reached the capillary's end
     bool reachedEnd(const pointField& points) const;
 
