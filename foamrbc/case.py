@@ -157,6 +157,7 @@ def _template_values(scene: dict, polymesh_dir: Path) -> dict:
         "velocity_scale": f"{_velocity_scale(scene):.6g}",
         "max_non_orth": scene["quality"]["max_non_orthogonality_deg"],
         "max_skewness": scene["quality"]["max_skewness"],
+        "freeze_steady_flow": "yes" if scene["physics"]["freeze_steady_flow"] else "no",
     }
 
 

@@ -62,6 +62,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
                          "(dissolved O2 only, no hemoglobin: verification)",
                          choices=("kinetic", "equilibrium", "none")),
         "inertia": Key(False, bool, "keep the convective term (Re ~ 0.005: off by default)"),
+        "freeze_steady_flow": Key(False, bool, "camera frame with species: where the wall is uniform over "
+                                  "the window and the cells move rigidly, translate the converged flow with "
+                                  "them and solve only the species (a full step every 20 steps re-checks)"),
     },
     "capillary": {
         "profile": Key("constant", str, "radius profile R(x)", choices=("constant", "bottleneck", "table")),
@@ -214,6 +217,11 @@ def resolve(raw: dict, base_dir: Path | None = None) -> dict:
         from .chemistry.kinetics_scene import validate_kinetics_settings
 
         scene["kinetics"] = validate_kinetics_settings(scene["kinetics"])
+    physics = scene["physics"]
+    if physics["freeze_steady_flow"] and not (physics["flow"] and physics["species"] and physics["frame"] == "camera"):
+        raise SceneError("physics.freeze_steady_flow", True,
+                         "false unless physics.flow and physics.species are true and physics.frame is camera "
+                         "(a frozen step solves the species alone in the travelling window)")
     if scene["physics"]["flow"] or scene["physics"]["species"]:
         from .layout import check_geometry
 

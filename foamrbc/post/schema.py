@@ -64,6 +64,10 @@ DESCRIPTIONS = {
     "camera_velocity_m_s": "camera velocity U_c = dm_c/dt",
     "camera_shift_m": "axial translation of the camera window from the scene's initial window (lab frame)",
     "window_length_m": "axial length of the camera window, outlet x - inlet x (a remesh refits it to the cells)",
+    "flow_frozen": "1 where the step translated the converged flow with the cells instead of solving it "
+                   "(physics.freeze_steady_flow), 0 where it solved it",
+    "membrane_rigid_deviation": "root-mean-square distance of the membrane points' steps from the camera's translation, "
+                                "relative to the translation (0: the cells moved rigidly)",
     "centroid_x_m": "volume-weighted axial centroid of membrane_k + cytosol_k",
     "velocity_x_m_s": "volume-weighted mean axial velocity of membrane_k + cytosol_k",
     "length_m": "axial extent L of the membrane",

@@ -5,3 +5,11 @@ if (species.valid())
 {
     measures.addColumns(species->columnNames());
 }
+if (freezeSteadyFlow && (!camera || !species.valid()))
+{
+    FatalErrorInFunction
+        << "RBC freezeSteadyFlow yes needs the camera frame and species (a frozen"
+        << " step solves the species alone in the travelling window); this case has "
+        << (camera ? "no species" : "the standard ALE frame")
+        << ": set freezeSteadyFlow no" << exit(FatalError);
+}

@@ -147,6 +147,37 @@ scalarField outerResidual
     return r;
 }
 
+//- Time::run ends the loop within half a step of the end time, before the
+//  landing at the start of a step could act: a grown step would stop the run
+//  short of it (the 5 um constriction ended at 14.93 of 15 ms)
+void landOnEndTime(Time& runTime)
+{
+    const scalar remaining = runTime.endTime().value() - runTime.value();
+    // (less than 1e-9 of the end time left is a landed step's round-off)
+    if
+    (
+        remaining > 1e-9*runTime.endTime().value()
+     && remaining < 1.5*runTime.deltaTValue()
+    )
+    {
+        runTime.setDeltaT(remaining, false);
+    }
+}
+
+//- Stop at the capillary's end: the camera window's outlet has reached it
+int finishAtCapillaryEnd(Time& runTime, const cameraMeshMotion& camera)
+{
+    runTime.writeNow();
+    writeStatus
+    (
+        runTime, "finished",
+        "the camera window's outlet reached the capillary's end x = "
+      + Foam::name(camera.capillaryEnd()) + " m"
+    );
+    Info<< "End\n" << endl;
+    return 0;
+}
+
 } // End anonymous namespace
 
 
@@ -195,6 +226,32 @@ int main(int argc, char *argv[])
         runTime++;
         Info<< "Time = " << runTime.timeName() << "  deltaT = "
             << runTime.deltaTValue() << endl;
+
+        if (flowFrozen)
+        {
+            // leave the frozen flow before the window reaches a change of the
+            // wall, and every freezeRefreshSteps steps for a full step
+            const scalar shift = frozenVelocity*runTime.deltaTValue();
+            const bool wallChanges =
+                camera->wallRadiusVariation
+                (
+                    camera->inletPosition(points0) + shift,
+                    camera->outletPosition(points0) + shift
+                ) > freezeWallTolerance;
+            if (wallChanges || frozenSteps >= freezeRefreshSteps)
+            {
+                Info<< "    flow unfrozen after " << frozenSteps << " steps: "
+                    << (wallChanges ? "the wall changes ahead" : "a full step re-checks the flow")
+                    << endl;
+                flowFrozen = false;
+                frozenSteps = 0;
+            }
+        }
+        if (flowFrozen)
+        {
+            #include "frozenFlowStep.H"
+            continue;
+        }
 
         // Deformation at the start of the step, from the membrane points and
         // their reference positions; the outer iterations advance it by the
@@ -447,6 +504,7 @@ int main(int argc, char *argv[])
             outletPatch >= 0 ? measures.revolution()*gSum(phi.boundaryField()[outletPatch]) : 0;
         info.wallTime = runTime.elapsedClockTime();
         info.elasticViscosityFactor = elasticViscosityFactor;
+        info.flowFrozen = false;
         if (camera) camera->record(info, points0, runTime.deltaTValue());
         measures.write(U, p, phi, info);
 
@@ -471,15 +529,27 @@ int main(int argc, char *argv[])
 
         if (camera && camera->reachedEnd(mesh.points()))
         {
-            runTime.writeNow();
-            writeStatus
+            return finishAtCapillaryEnd(runTime, *camera);
+        }
+
+        if (freezeSteadyFlow)
+        {
+            // the window over the next two steps' travel must see a uniform
+            // wall, or the flow would be unfrozen at once
+            const scalar lookAhead = 2*mag(info.cameraVelocity)*maxDeltaT;
+            const scalar variation = camera->wallRadiusVariation
             (
-                runTime, "finished",
-                "the camera window's outlet reached the capillary's end x = "
-              + Foam::name(camera->capillaryEnd()) + " m"
+                camera->inletPosition(mesh.points()),
+                camera->outletPosition(mesh.points()) + lookAhead
             );
-            Info<< "End\n" << endl;
-            return 0;
+            if (variation <= freezeWallTolerance && info.rigidDeviation < freezeRigidTolerance)
+            {
+                flowFrozen = true;
+                frozenSteps = 0;
+                frozenVelocity = info.cameraVelocity;
+                Info<< "    flow frozen: the membrane's step was within " << info.rigidDeviation
+                    << " of a rigid translation; U_c = " << frozenVelocity << " m/s" << endl;
+            }
         }
 
         runTime.write();
@@ -505,21 +575,7 @@ int main(int argc, char *argv[])
         {
             runTime.setDeltaT(min(1.25*runTime.deltaTValue(), maxDeltaT));
         }
-        // Time::run ends the loop within half a step of the end time, before
-        // the landing above could act: a grown step would stop the run short
-        // of it (the 5 um constriction ended at 14.93 of 15 ms)
-        {
-            const scalar remaining = runTime.endTime().value() - runTime.value();
-            // (less than 1e-9 of the end time left is a landed step's round-off)
-            if
-            (
-                remaining > 1e-9*runTime.endTime().value()
-             && remaining < 1.5*runTime.deltaTValue()
-            )
-            {
-                runTime.setDeltaT(remaining, false);
-            }
-        }
+        landOnEndTime(runTime);
     }
 
     // The end time is a write time only if it is a whole number of write

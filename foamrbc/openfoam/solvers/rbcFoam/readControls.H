@@ -71,3 +71,21 @@ bool qualityRetried = false;
 label holdDeltaT = 0;
 scalar lastMaxNonOrth = -GREAT;
 scalar lastMaxSkew = -GREAT;
+// Frozen flow (camera frame with species): where the wall is uniform over the
+// window and the membrane moves rigidly, the converged Stokes flow is steady
+// in the camera frame, and only the species change. A frozen step translates
+// the mesh and the flow with the camera velocity of the last full step and
+// solves the species alone. It is entered after a full step whose membrane
+// points' steps were within freezeRigidTolerance of a rigid translation (root
+// mean square, relative to the translation) with the wall uniform over the
+// window and the next two steps' travel within freezeWallTolerance
+// (relative radius change); it is left before the window would reach a change
+// of the wall, and after freezeRefreshSteps frozen steps a full step re-checks
+// the flow. Measured error and speed-up: docs/rbcFoam.md
+const bool freezeSteadyFlow = rbcDict.getOrDefault<bool>("freezeSteadyFlow", false);
+const scalar freezeRigidTolerance = rbcDict.getOrDefault<scalar>("freezeRigidTolerance", 0.02);
+const scalar freezeWallTolerance = rbcDict.getOrDefault<scalar>("freezeWallTolerance", 1e-3);
+const label freezeRefreshSteps = rbcDict.getOrDefault<label>("freezeRefreshSteps", 20);
+bool flowFrozen = false;
+label frozenSteps = 0;
+scalar frozenVelocity = 0;

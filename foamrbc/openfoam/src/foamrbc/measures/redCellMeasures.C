@@ -73,7 +73,8 @@ void Foam::redCellMeasures::open()
         << "membrane_cell_volume_error,membrane_hourglass_m,elastic_viscosity_factor";
     if (camera_)
     {
-        header << ",camera_position_m,camera_velocity_m_s,camera_shift_m,window_length_m";
+        header << ",camera_position_m,camera_velocity_m_s,camera_shift_m,window_length_m,"
+               << "flow_frozen,membrane_rigid_deviation";
     }
     for (label k = 0; k < solid_.nRedCells(); ++k)
     {
@@ -192,7 +193,8 @@ void Foam::redCellMeasures::write
     if (camera_)
     {
         os  << ',' << info.cameraPosition << ',' << info.cameraVelocity << ',' << info.cameraShift
-            << ',' << info.windowLength;
+            << ',' << info.windowLength << ',' << label(info.flowFrozen)
+            << ',' << info.rigidDeviation;
     }
 
     const pointField& pts = mesh_.points();

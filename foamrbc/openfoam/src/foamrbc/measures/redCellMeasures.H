@@ -50,6 +50,13 @@ struct stepInfo
     //- Camera frame only: outlet x - inlet x (a remesh refits the window
     //  to the cells, so it can change there)
     scalar windowLength = 0;
+    //- Camera frame only: whether the step translated the frozen flow
+    //  (rbcFoam's freezeSteadyFlow) instead of solving it
+    bool flowFrozen = false;
+    //- Camera frame only: root-mean-square distance of the membrane points'
+    //  steps from the camera's translation, relative to the translation
+    //  (0: rigid)
+    scalar rigidDeviation = 0;
     //- Relative volume restored per red cell this step (s^3 - 1)
     scalarList volumeCorrection;
     //- Values of the columns added by redCellMeasures::addColumns

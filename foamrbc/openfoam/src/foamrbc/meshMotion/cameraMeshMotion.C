@@ -185,6 +185,43 @@ void Foam::cameraMeshMotion::record
     info.cameraVelocity = (info.cameraPosition - position(pointsStart))/dt;
     info.cameraShift = windowShift(mesh_.points());
     info.windowLength = outletPosition(mesh_.points()) - (windowStart_ + info.cameraShift);
+
+    const scalar translation = info.cameraPosition - position(pointsStart);
+    // root mean square over the membrane points: the largest single point's
+    // deviation is the hourglass control's and the projections' tangential
+    // adjustments (0.03-0.08 of the step in oxygen-6.5's throat while the
+    // cells' shapes and spacing hardly changed)
+    scalar sumSqr = 0;
+    label n = 0;
+    for (const label pointi : solid_.isMembranePoint())
+    {
+        const vector step(mesh_.points()[pointi] - pointsStart[pointi]);
+        sumSqr += magSqr(step - vector(translation, 0, 0));
+        ++n;
+    }
+    info.rigidDeviation = Foam::sqrt(sumSqr/max(n, 1))/max(mag(translation), VSMALL);
+}
+
+
+Foam::scalar Foam::cameraMeshMotion::wallRadiusVariation
+(
+    scalar xStart,
+    scalar xEnd
+) const
+{
+    // the profile is piecewise linear: its extremes over the range are at
+    // the range's ends or at table points inside it
+    scalar rMin = min(capillaryRadius(xStart), capillaryRadius(xEnd));
+    scalar rMax = max(capillaryRadius(xStart), capillaryRadius(xEnd));
+    forAll(profileX_, i)
+    {
+        if (profileX_[i] > xStart && profileX_[i] < xEnd)
+        {
+            rMin = min(rMin, profileR_[i]);
+            rMax = max(rMax, profileR_[i]);
+        }
+    }
+    return (rMax - rMin)/max(rMax, VSMALL);
 }
 
 

@@ -115,20 +115,31 @@ public:
     //  the given mesh points (inlet x - windowStart)
     scalar windowShift(const pointField& points) const;
 
-    //- Axial extent of the capillary profile [m]
     //- Lab x of the window's outlet: the largest x of the given points
     scalar outletPosition(const pointField& points) const;
 
     //- Whether the window's outlet has reached the capillary's end
     bool reachedEnd(const pointField& points) const;
 
+    //- Largest relative change of the capillary radius over lab
+    //  xStart <= x <= xEnd: (max R - min R)/max R on the profile table
+    scalar wallRadiusVariation(scalar xStart, scalar xEnd) const;
+
+    //- Lab x of the window's inlet for the given mesh points
+    scalar inletPosition(const pointField& points) const
+    {
+        return windowStart_ + windowShift(points);
+    }
+
     scalar capillaryEnd() const { return capillaryEnd_; }
 
+    //- Axial extent of the capillary profile [m]
     scalar profileStart() const { return profileX_.first(); }
     scalar profileEnd() const { return profileX_.last(); }
 
     //- Fill the camera entries of a step's record: m_c, U_c over the step
-    //  from pointsStart, and the window shift, for the current mesh
+    //  from pointsStart, the window shift, and how far the membrane's step
+    //  was from a rigid translation, for the current mesh
     void record(stepInfo& info, const pointField& pointsStart, scalar dt) const;
 
     //- New mesh points for the given membrane positions
