@@ -6,6 +6,8 @@ physics:
   frame: camera
   species: true
   chemistry: kinetic
+  # the flow is steady in the camera frame inside the uniform stretches: solve only the species there
+  freeze_steady_flow: true
 capillary:
   profile: bottleneck
   radius_um: 4.25

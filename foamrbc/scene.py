@@ -144,6 +144,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "solubility_mol_m3_mmHg": _positive("O2 solubility beta in plasma", 1.34e-3),
         "barrier_thickness_um": _positive("alveolar-capillary barrier tau_ac (Weibel; harmonic mean)", 0.6),
         "hemoglobin_tetramer_mM": _positive("Hb tetramer concentration in cytosol (MCHC 33.5 g/dL)", 5.2),
+        "max_dt_s": _positive("largest species sub-step [s]: each flow step is split into equal sub-steps "
+                              "(transport, then reactions) no longer than this; the splitting error is first "
+                              "order (docs/rbcFoam.md 'The species step')", 1.0e-4),
     },
 }
 

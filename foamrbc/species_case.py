@@ -71,6 +71,8 @@ def species_properties(scene: dict, beta_molm3_per_Pa: float) -> str:
         "active          yes;",
         f"chemistry       {chem};   // kinetic | equilibrium | none (dissolved O2 only)",
         f"tetramer        {ox['hemoglobin_tetramer_mM']!r};   // hemoglobin tetramer in the cytosol [mol/m3]",
+        f"maxDeltaT       {ox['max_dt_s']!r};   // [s] largest species sub-step: each flow step is split into "
+        "equal sub-steps (transport, then reactions) no longer than this",
         "",
         _block("diffusivity", {"plasma": ox["D_plasma_m2_s"], "membrane": ox["D_cytosol_m2_s"],
                                "cytosol": ox["D_cytosol_m2_s"], "hemoglobin": ox["D_hemoglobin_m2_s"]}),

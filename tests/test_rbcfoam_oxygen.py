@@ -197,8 +197,9 @@ def test_uniform_species_stay_uniform_on_the_moving_mesh(tmp_path):
     assert abs((tetramer * v)[cytosol].sum() / (tetramer0 * v0[cytosol].sum()) - 1) < 1e-12
 
 
-def _zero_d(tmp_path, chemistry, dt, end):
-    c = make_diffusion_sphere_case(tmp_path / f"0d-{chemistry}", dt_s=dt, end_s=end, layers=3, angular_cells=12,
+def _zero_d(tmp_path, chemistry, dt, end, species_dt=None):
+    c = make_diffusion_sphere_case(tmp_path / f"0d-{chemistry}-{dt:g}-{species_dt}", dt_s=dt, end_s=end,
+                                   species_max_dt_s=species_dt or dt, layers=3, angular_cells=12,
                                    write_every=10**6, source_radius=0.2 * UM, inner_radius=2.5 * UM,
                                    outer_radius=2.7 * UM, far_radius=3.0 * UM, d_cytosol=1e-5, d_membrane=1e-5,
                                    d_plasma=1e-5, d_hemoglobin=1e-5, permeable=False, chemistry=chemistry,
@@ -206,23 +207,36 @@ def _zero_d(tmp_path, chemistry, dt, end):
     return c, _run(c.case)
 
 
-def test_zero_d_limit_equals_closed_volume_transient(tmp_path):
-    """Huge diffusivities, closed: the domain is one well-mixed volume whose hemoglobin sits in
-    the cytosol fraction f of it — the closed-volume transient with tetramer 5.2 f mol/m^3
-    (the network is linear in hemoglobin at given O2, so scaling h by f scales every rate
-    alike). SO2 within 1e-4; dt 2 us because the splitting error is first order (module doc)."""
+def _closed_volume_reference(c, s):
     from foamrbc.mesh.measure import zone_volumes
 
-    c, s = _zero_d(tmp_path, "kinetic", 2e-6, 3e-4)
     vol = zone_volumes(c.case / "constant" / "polyMesh")
     fraction = vol["cytosol_0"] / sum(vol.values())
     mech = load_mechanism()
     o2 = float(mech.o2_concentration_molm3(100.0))
     h0 = equilibrium_hemoglobin_molm3(mech, float(mech.o2_concentration_molm3(40.0)), 5.2 * fraction)
-    ref = integrate(MassActionModel(mech), np.concatenate([[o2], h0]), s["time_s"], method="Radau",
-                    rtol=1e-10, atol=1e-14)
-    assert ref.so2[-1] - ref.so2[0] > 3e-3  # the transient is resolved, not only its end
-    assert np.abs(s["so2_0"] - ref.so2).max() < 1e-4
+    # from t = 0, so that [0] is the start and [1:] the outputs
+    return integrate(MassActionModel(mech), np.concatenate([[o2], h0]), np.concatenate([[0.0], s["time_s"]]),
+                     method="Radau", rtol=1e-10, atol=1e-14)
+
+
+@pytest.mark.parametrize("flow_dt", [2e-6, 4e-5])
+def test_zero_d_limit_equals_closed_volume_transient(tmp_path, flow_dt):
+    """Huge diffusivities, closed: the domain is one well-mixed volume whose hemoglobin sits in
+    the cytosol fraction f of it — the closed-volume transient with tetramer 5.2 f mol/m^3
+    (the network is linear in hemoglobin at given O2, so scaling h by f scales every rate
+    alike). SO2 within 1e-4 with species steps of 2 us, because the splitting error is first
+    order (module doc: 1.45e-3 with one species step per 40 us flow step): taken as the flow
+    step itself, or as 20 sub-steps of a 40 us flow step (oxygen.max_dt_s), which must be as
+    accurate."""
+    c, s = _zero_d(tmp_path, "kinetic", flow_dt, 3e-4, species_dt=2e-6)
+    # equal sub-steps of at most 2 us in every flow step (the last one lands on the end time)
+    assert (s["species_substeps"] == np.ceil(s["dt_s"] / 2e-6 * (1 - 1e-9))).all()
+    assert s["species_substeps"].max() == round(flow_dt / 2e-6) * (1.5 if flow_dt > 2e-6 else 1)
+    ref = _closed_volume_reference(c, s)
+    assert ref.so2[-1] - ref.so2[0] > 3e-3
+    assert ref.so2[-1] - ref.so2[1] > 1e-3  # the outputs see the transient, not only its end
+    assert np.abs(s["so2_0"] - ref.so2[1:]).max() < 1e-4
     assert np.abs(s["o2_balance_step"]).max() < 1e-9
 
 

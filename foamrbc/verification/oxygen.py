@@ -145,12 +145,14 @@ def make_diffusion_sphere_case(case, *, layers: int = 4, angular_cells: int = 16
                                chemistry: str = "none", initial_po2_mmHg: float = 40.0,
                                far_po2_mmHg: float = 100.0, dt_s: float = 2e-5, end_s: float = 4e-3,
                                write_every: int = 1, d_hemoglobin: float = 5.5e-12, permeable: bool = True,
-                               hemoglobin_po2_mmHg: float | None = None) -> DiffusionSphereCase:
+                               hemoglobin_po2_mmHg: float | None = None,
+                               species_max_dt_s: float = 1e-4) -> DiffusionSphereCase:
     """A resting layered sphere taking up O2 through the far sphere (see the module docstring).
 
     ``permeable=False`` closes the far sphere (no O2 enters: a closed volume);
     ``hemoglobin_po2_mmHg`` starts the hemoglobin at equilibrium with another PO2 than the
-    dissolved O2's (a PO2 step at t = 0).
+    dissolved O2's (a PO2 step at t = 0); ``species_max_dt_s`` is the largest species sub-step
+    (``oxygen.max_dt_s``).
     """
     from foamrbc.chemistry.units import MMHG_PA
     from foamrbc.mesh.polymesh import write_wedge_polymesh
@@ -175,7 +177,8 @@ def make_diffusion_sphere_case(case, *, layers: int = 4, angular_cells: int = 16
                      "capillary": {"radius_um": 3.0, "start_um": -10, "end_um": 10},
                      "cells": {"count": 1, "radius_um": 1.5, "mean_position_um": 0},
                      "mesh": {"size_um": 0.6, "upstream_margin_um": 2, "downstream_margin_um": 2},
-                     "oxygen": {"initial_PO2_mmHg": initial_po2_mmHg, "alveolar_PO2_mmHg": far_po2_mmHg}})
+                     "oxygen": {"initial_PO2_mmHg": initial_po2_mmHg, "alveolar_PO2_mmHg": far_po2_mmHg,
+                                "max_dt_s": species_max_dt_s}})
     write_species_files(scene, case)
     props = case / "constant" / "speciesProperties"
     text = props.read_text()

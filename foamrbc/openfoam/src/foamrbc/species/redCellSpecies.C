@@ -93,6 +93,7 @@ Foam::redCellSpecies::redCellSpecies
     permeableStart_(0),
     permeableEnd_(0),
     linearSolver_(dict_.subDict("linearSolver")),
+    maxSubDeltaT_(dict_.getOrDefault<scalar>("maxDeltaT", GREAT)),
     beta_(0),
     a_
     (
@@ -131,6 +132,12 @@ Foam::redCellSpecies::redCellSpecies
         }
     }
 
+    if (!(maxSubDeltaT_ > 0))
+    {
+        FatalIOErrorInFunction(dict_)
+            << "speciesProperties: maxDeltaT " << maxSubDeltaT_
+            << ": the largest species sub-step must be > 0 [s]" << exit(FatalIOError);
+    }
     const word chem(dict_.get<word>("chemistry"));
     if (chem == "kinetic") chemistry_ = chemistryType::kinetic;
     else if (chem == "equilibrium") chemistry_ = chemistryType::equilibrium;
@@ -635,22 +642,23 @@ Foam::tmp<Foam::surfaceScalarField> Foam::redCellSpecies::meshFlux() const
 }
 
 
-void Foam::redCellSpecies::solve
+void Foam::redCellSpecies::subStep
 (
     const surfaceScalarField& phiConvect,
-    const scalar wallLabOffset
+    const scalar wallLabOffset,
+    const scalar dt,
+    const scalarField& V0,
+    const scalarField& V,
+    scalar& wallIn,
+    scalar& out,
+    scalarList& membraneAmount
 )
 {
     typedef std::chrono::steady_clock clock;
-    const clock::time_point started = clock::now();
     const auto seconds = [](const clock::time_point from)
     {
         return std::chrono::duration<double>(clock::now() - from).count();
     };
-    const scalar dt = mesh_.time().deltaTValue();
-    const scalarField& V = mesh_.V();
-    const scalarField V0(lastV_);
-    const scalar before = o2Content(V0);
 
     // -- dissolved O2 ---------------------------------------------------------
     const scalarField a0(a_.primitiveField());
@@ -685,23 +693,22 @@ void Foam::redCellSpecies::solve
     }
     aEqn.solve(linearSolver_);
 
-    scalar wallIn = 0;
+    scalar in = 0;
     forAll(K, i)
     {
-        if (K[i] > 0) wallIn += K[i]*(wallO2_ - a_[wallCells[i]]);
+        if (K[i] > 0) in += K[i]*(wallO2_ - a_[wallCells[i]]);
     }
-    wallIn *= revolution_*dt;
+    wallIn += revolution_*dt*in;
 
     // Transport fluxes (convective + diffusive, owner to neighbour) of the
     // solved equation: through the boundary and through the membranes
     const surfaceScalarField aFlux(aEqn.flux());
-    scalar out = 0;
+    scalar through = 0;
     forAll(aFlux.boundaryField(), patchi)
     {
-        out += sum(aFlux.boundaryField()[patchi]);
+        through += sum(aFlux.boundaryField()[patchi]);
     }
-    out *= revolution_*dt;
-    membraneFlux_ = Zero;
+    out += revolution_*dt*through;
     for (label k = 0; k < solid_.nRedCells(); ++k)
     {
         scalar into = 0;
@@ -709,11 +716,10 @@ void Foam::redCellSpecies::solve
         {
             into += (zoneKind_[mesh_.owner()[f]] == 1 ? -aFlux[f] : aFlux[f]);
         }
-        membraneFlux_[k] = revolution_*into;
+        membraneAmount[k] += revolution_*dt*into;
     }
 
     // -- hemoglobin -----------------------------------------------------------
-    hbRescale_ = 0;
     if (hb_.size())
     {
         const surfaceScalarField DHb(hemoglobinDiffusivity());
@@ -788,7 +794,50 @@ void Foam::redCellSpecies::solve
     // -- reactions ------------------------------------------------------------
     const clock::time_point reacting = clock::now();
     react(dt);
-    reactionWallTime_ = seconds(reacting);
+    reactionWallTime_ += seconds(reacting);
+
+}
+
+
+void Foam::redCellSpecies::solve
+(
+    const surfaceScalarField& phiConvect,
+    const scalar wallLabOffset
+)
+{
+    typedef std::chrono::steady_clock clock;
+    const clock::time_point started = clock::now();
+    const auto seconds = [](const clock::time_point from)
+    {
+        return std::chrono::duration<double>(clock::now() - from).count();
+    };
+    const scalar dt = mesh_.time().deltaTValue();
+    const scalarField& V = mesh_.V();
+    const scalarField V0(lastV_);
+    const scalar before = o2Content(V0);
+
+    // Equal sub-steps of at most maxDeltaT, on the step's final mesh with the
+    // cell volumes going linearly from V0 to V (their change per unit time is
+    // the mesh flux's divergence, the same in every sub-step)
+    nSubSteps_ = max(label(1), label(std::ceil(dt/maxSubDeltaT_*(1 - 1e-9))));
+    scalar wallIn = 0, out = 0;
+    scalarList membraneAmount(solid_.nRedCells(), Zero);
+    hbRescale_ = 0;
+    reactionWallTime_ = 0;
+    for (label i = 1; i <= nSubSteps_; ++i)
+    {
+        const scalarField Vstart(V0 + (scalar(i - 1)/nSubSteps_)*(V - V0));
+        const scalarField Vend(V0 + (scalar(i)/nSubSteps_)*(V - V0));
+        subStep
+        (
+            phiConvect, wallLabOffset, dt/nSubSteps_, Vstart, Vend,
+            wallIn, out, membraneAmount
+        );
+    }
+    forAll(membraneFlux_, k)
+    {
+        membraneFlux_[k] = membraneAmount[k]/dt;
+    }
 
     // -- balance --------------------------------------------------------------
     content_ = o2Content(V);
@@ -810,7 +859,8 @@ void Foam::redCellSpecies::solve
 
     Info<< "    species: O2 content " << content_ << " mol, wall inflow " << wallInflowRate_
         << " mol/s, outflow " << outflowRate_ << " mol/s, balance residual "
-        << stepResidual_ << " (step) " << totalResidual_ << " (run)";
+        << stepResidual_ << " (step) " << totalResidual_ << " (run), "
+        << nSubSteps_ << " sub-steps";
     if (hb_.size())
     {
         Info<< ", Hb rescale " << hbRescale_;
@@ -829,7 +879,7 @@ Foam::wordList Foam::redCellSpecies::columnNames() const
     ({
         "o2_content_mol", "o2_wall_inflow_mol_s", "o2_outflow_mol_s",
         "o2_balance_step", "o2_balance_run",
-        "species_wall_time_s", "reaction_wall_time_s"
+        "species_wall_time_s", "reaction_wall_time_s", "species_substeps"
     });
     for (label k = 0; k < solid_.nRedCells(); ++k)
     {
@@ -847,7 +897,7 @@ Foam::scalarList Foam::redCellSpecies::columnValues() const
     DynamicList<scalar> v
     ({
         content_, wallInflowRate_, outflowRate_, stepResidual_, totalResidual_,
-        solveWallTime_, reactionWallTime_
+        solveWallTime_, reactionWallTime_, scalar(nSubSteps_)
     });
     for (label k = 0; k < solid_.nRedCells(); ++k)
     {

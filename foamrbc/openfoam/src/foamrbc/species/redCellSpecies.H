@@ -45,6 +45,17 @@ Description
        equilibrium, total O2 (free + bound) redistributed onto the
        equilibrium curve at the cell's heme.
 
+    Sub-steps (maxDeltaT): the splitting error is large at a flow step of
+    1 ms. Split off, a transport step fills the cytosol's small free-O2
+    capacity near the membrane and the gradient that drives the uptake
+    collapses within the step ((1 um)^2/D ~ 1 ms), while the reactions would
+    have kept binding: over 30 ms of oxygen-6.5's throat the SO2 gained was
+    23 % short at dt 1e-3 s, 13 % at 5e-4, 6 % at 2.5e-4 (first order). Each
+    flow step is therefore split into equal species sub-steps of at most
+    maxDeltaT (docs/rbcFoam.md "The species step"). A linearised-equilibrium
+    buffer in the transport step instead overshot near saturation, where
+    binding is slow (few free sites): PO2 rose above the alveolar 100 mmHg.
+
     Why Lie with the reactions last: the reactions are much faster than a
     flow step (O2 binding ~ µs, R/T switching ~ 20 µs, dt ~ 0.1 ms), so a
     step that ends on the reaction sub-step leaves each cell on the
@@ -105,6 +116,11 @@ private:
     scalar permeableStart_, permeableEnd_;  // lab x [m]
 
     dictionary linearSolver_;
+
+    //- Largest species sub-step [s] (speciesProperties maxDeltaT; default:
+    //  one sub-step per flow step) and the count of the last step
+    scalar maxSubDeltaT_;
+    label nSubSteps_ = 1;
 
     autoPtr<hemoglobinKinetics> kinetics_;
     autoPtr<ODESolver> ode_;
@@ -170,6 +186,21 @@ private:
 
     //- Amount of h in each red cell's cytosol with cell volumes V
     scalarList cytosolAmounts(const scalarField& h, const scalarField& V) const;
+
+    //- Transport then reactions over dt, the cell volumes going from V0 to
+    //  V; adds the O2 through the wall, out through the other patches and
+    //  into each red cell [mol]
+    void subStep
+    (
+        const surfaceScalarField& phiConvect,
+        const scalar wallLabOffset,
+        const scalar dt,
+        const scalarField& V0,
+        const scalarField& V,
+        scalar& wallIn,
+        scalar& out,
+        scalarList& membraneAmount
+    );
 
     //- Reaction sub-step over dt
     void react(const scalar dt);
