@@ -246,10 +246,16 @@ Foam::tmp<Foam::pointField> Foam::cameraMeshMotion::newPoints
 
     // Wall faces: the normal part of the radial bearing that takes the
     // reference wall to the local radius at the same camera-frame axial
-    // position; the tangential part is free (wall points slide along it)
+    // position x0 (the face's position on the reference mesh: the current
+    // face centre is at x0 + the previous shift, and taking it for x0 counted
+    // the shift twice, which pulled the fluid next to the wall towards a
+    // constriction up to a window ahead of it and wore the mesh there);
+    // the tangential part is free (wall points slide along it)
+    const faceList& faces = mesh_.faces();
     for (const label patchi : wallPatches_)
     {
         const vectorField& Cf = mesh_.boundary()[patchi].Cf();
+        const label start = mesh_.boundary()[patchi].patch().start();
         vectorField values(Cf.size(), Zero);
         forAll(Cf, facei)
         {
@@ -257,7 +263,8 @@ Foam::tmp<Foam::pointField> Foam::cameraMeshMotion::newPoints
             if (m.y() > VSMALL)
             {
                 const vector dir(0, Cf[facei].y()/m.y(), Cf[facei].z()/m.y());
-                values[facei] = (capillaryRadius(m.x() + s) - wallRadius(m.x()))*dir;
+                const scalar x0 = faces[start + facei].centre(points0_).x();
+                values[facei] = (capillaryRadius(x0 + s) - wallRadius(x0))*dir;
             }
         }
         refCast<fixedNormalSlipFvPatchVectorField>
