@@ -97,9 +97,10 @@ def run_rbcfoam(case: Path, scene: dict, sync_interval_s: float = 2.0) -> Solver
             step = last_step(case)
             if step and n_cells:
                 xs = [step[f"centroid_x_m_{k}"] for k in range(n_cells)]
+                solved = ("flow frozen" if step.get("flow_frozen", 0) == 1
+                          else f"{int(step['outer_iterations'])} outer")
                 bar.set_postfix_str(f"cells at {1e6 * sum(xs) / len(xs):.1f} um, "
-                                    f"dt {step['dt_s']:.2g} s, {int(step['outer_iterations'])} outer",
-                                    refresh=False)
+                                    f"dt {step['dt_s']:.2g} s, {solved}", refresh=False)
 
     syncer = threading.Thread(target=keep_results_current, daemon=True)
     syncer.start()

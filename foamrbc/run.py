@@ -187,8 +187,10 @@ def run_summary(case: Path, scene: dict, wall_s: float) -> str:
     # the first step's start is one step before its end; cells move ~U dt in it
     first, last = rows[0], rows[-1]
     start_x = mean_x(first) - float(first["dt_s"]) * sum(float(first[f"velocity_x_m_s_{k}"]) for k in range(n)) / n
+    frozen = sum(1 for row in rows if row.get("flow_frozen") == "1")
+    steps = f"{len(rows)} steps ({frozen} with the flow frozen)" if frozen else f"{len(rows)} steps"
     return (f"{case}: t = {float(last['time_s']):.6g} s, cells moved {1e6 * (mean_x(last) - start_x):.2f} um "
-            f"(now at {1e6 * mean_x(last):.2f} um), {len(rows)} steps, {remesh_count(case)} remeshes, "
+            f"(now at {1e6 * mean_x(last):.2f} um), {steps}, {remesh_count(case)} remeshes, "
             f"wall time {wall_s:.0f} s")
 
 
