@@ -45,7 +45,8 @@ from .foam.fields import read_internal_field, write_vector_list
 from .mesh.measure import PolyMesh, faces_between, read_points, read_polymesh, zone_points
 from .mesh.meridian import MembraneContours, mesh_meridian
 from .mesh.polymesh import write_wedge_polymesh
-from .species_remap import SpeciesRemap, remap_species, species_fields
+from .species_case import mechanism_for
+from .species_remap import DISSOLVED_O2, SpeciesRemap, remap_species, species_fields
 
 REMESH_LOG = Path("postProcessing") / "rbcFoam" / "remeshes.csv"
 _TIME = re.compile(r"^[0-9.eE+-]+$")
@@ -190,11 +191,28 @@ def _remapped_species(scene: dict, now: Path, old: PolyMesh, points: np.ndarray,
                            f"{', '.join(missing)}; nothing was changed")
     texts = {name: (now / name).read_text() for name in names}
     values = {name: read_internal_field(now / name, n_cells=old.n_cells) for name in names}
+    mech = mechanism_for(scene) if scene["physics"]["chemistry"] != "none" else None
+    o2_weights = {DISSOLVED_O2: 1.0, **({sp.name: float(sp.bound_o2) for sp in mech.hemoglobin_species} if mech else {})}
     try:
-        return texts, remap_species(old, points, new, values)
+        return texts, remap_species(old, points, new, values, o2_weights)
     except ValueError as exc:  # a new cell the overlap cannot triangulate: nothing has been changed yet
         raise FoamrbcError(f"cannot remesh {now.parent} at t = {now.name}: mapping the species failed: {exc}; "
                            "everything computed so far is kept") from exc
+
+
+def _count_in_balance(now: Path, change_mol: float) -> None:
+    """Add the O2 the remap brought into the window (the plasma a refit window gained or lost, full
+    revolution) to the run's starting content in ``now/uniform/speciesBalance``, so that rbcFoam's
+    run balance (content - start - wall inflow + outflow) stays a residual of the transport."""
+    path = now / "uniform" / "speciesBalance"
+    if not path.is_file():
+        return
+    text = path.read_text()
+    m = re.search(r"(\binitialContent\s+)([-+0-9.eE]+)(\s*;)", text)
+    if m is None:
+        raise FoamrbcError(f"{path}: no initialContent entry; the O2 balance cannot be carried over the remesh")
+    value = float(m.group(2)) + change_mol
+    path.write_text(text[:m.start()] + f"{m.group(1)}{value!r}{m.group(3)}" + text[m.end():])
 
 
 def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
@@ -281,12 +299,15 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
     (now / "p").write_text(_replace_internal_field((case / "0" / "p").read_text(), "scalar", fields["p"][nearest]))
     for name, text in species_files.items():
         (now / name).write_text(_replace_internal_field(text, "scalar", species.values[name]))
+    if species is not None:
+        _count_in_balance(now, species.content_change * 360.0 / mesh_cfg["wedge_angle_deg"])
 
     summary = {"time_s": float(time_name), "cells_before": len(old_centres), "cells_after": len(new_centres),
                "seconds": round(time.perf_counter() - started, 2), "archive": str(archive.relative_to(case)),
                "resampled": resampled, "reason": reason}
     if species is not None:
-        summary.update(species_max_rescale=species.max_rescale, species_uncovered_cells=species.uncovered_cells)
+        summary.update(species_max_rescale=species.max_rescale, species_uncovered_cells=species.uncovered_cells,
+                       plasma_o2_change_mol=species.content_change * 360.0 / mesh_cfg["wedge_angle_deg"])
     log = case / REMESH_LOG
     log.parent.mkdir(parents=True, exist_ok=True)
     if not log.exists():

@@ -250,8 +250,9 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
         ResultsWriter(case).add_remesh_event(float(latest.name), outcome.reason)
         last_remesh = float(latest.name)
         species = "" if "species_max_rescale" not in summary else (
-            f"; species conserved per zone (the overlap mapping was off by at most "
-            f"{summary['species_max_rescale']:.1e} before the correction)")
+            f"; species conserved per red cell's zone (the overlap mapping was off by at most "
+            f"{summary['species_max_rescale']:.1e} before the correction), the plasma mapped "
+            f"({summary.get('plasma_o2_change_mol', 0.0):+.2e} mol of O2 with the window's refit)")
         print(f"{case}: remeshed at t = {latest.name} s ({outcome.reason}): {summary['cells_before']} -> "
               f"{summary['cells_after']} cells in {summary['seconds']} s; old mesh and times in "
               f"{summary['archive']}{species}", file=sys.stderr)

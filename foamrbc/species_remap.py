@@ -1,16 +1,22 @@
 """The species of an rbcFoam case carried onto a new mesh, conserving O2 and heme (a remesh).
 
-What must survive a remesh is the amount of each species in each zone: the O2 of each red cell
-(dissolved in its membrane and cytosol, and bound to its hemoglobin) and its heme, and the O2
-dissolved in the plasma. Each field is mapped by overlap (the volume-weighted mean of the old
+What must survive a remesh is the amount of each species in each red cell's zones: the O2 of each
+red cell (dissolved in its membrane and cytosol, and bound to its hemoglobin) and its heme. The
+plasma is not conserved but mapped: a camera remesh refits the window to the cells, so the new
+window's plasma can reach beyond the old one (there it takes the nearest old value, the
+zero-gradient of the window's ends) or stop short of it, and its content changes with its volume.
+Scaling the plasma to its old content instead, as this module first did, lowered its PO2 by 2.4 %
+at oxygen-7.5's first remesh (the window grew) and the cells then unloaded into it; in
+oxygen-6.5's throat the factor reached 13 %. Each field is mapped by overlap (the volume-weighted mean of the old
 cells of the same zone that a new cell overlaps, :mod:`foamrbc.mesh.overlap`): this conserves
 every old cell's content wherever the old and new zones cover the same region, keeps a
 uniform state (an equilibrium) exactly as it was and makes no value outside the old ones' range
 (no negative concentration). The zones' outlines are the same on both meshes up to the wall's
 polyline and, when the mesher needed them resampled, the membranes' nodes, so the overlap leaves
-a small mismatch; each field is then multiplied, per zone, by the positive factor that makes its
-integral ∫ c dV (the wedge cell volumes of each mesh) equal the old one. Every species is
-conserved per zone, hence so are total O2 (free + bound, any linear combination) and heme.
+a small mismatch; each field is then multiplied, per red cell's zone, by the positive factor that
+makes its integral ∫ c dV (the wedge cell volumes of each mesh) equal the old one. Every species is
+conserved per red cell's zone, hence so are each cell's total O2 (free + bound, any linear
+combination) and heme; the plasma's change of O2 content is reported, for the run's O2 balance.
 """
 
 from __future__ import annotations
@@ -53,6 +59,7 @@ class SpeciesRemap:
     values: dict[str, np.ndarray]  # field name -> new cell values
     max_rescale: float  # largest |factor - 1| of the per-zone correction: how far overlap alone was off
     uncovered_cells: int  # new cells overlapping no old cell of their zone (given the nearest one's value)
+    content_change: float = 0.0  # new - old free + bound O2 of the field named O2 [mol per wedge]: the plasma's
 
 
 def _overlap_means(shared, covered: np.ndarray, old: np.ndarray) -> np.ndarray:
@@ -83,10 +90,17 @@ def conserving_factors(old: np.ndarray, new: np.ndarray, vol_old: np.ndarray, vo
         return np.where(content_new != 0, content_old / content_new, 1.0)
 
 
+#: the zone whose species are mapped, not conserved (see the module doc)
+PLASMA = "plasma"
+
+
 def remap_species(old_mesh: PolyMesh, old_points: np.ndarray, new_mesh: PolyMesh,
-                  old_values: dict[str, np.ndarray]) -> SpeciesRemap:
+                  old_values: dict[str, np.ndarray], o2_weights: dict[str, float] | None = None) -> SpeciesRemap:
     """The species fields ``old_values`` (cell values on ``old_mesh`` at ``old_points``) on
-    ``new_mesh``, each conserved per zone to round-off."""
+    ``new_mesh``, each conserved to round-off in every zone but the plasma.
+
+    ``o2_weights``: mol of O2 per mol of each field (1 for dissolved O2, the bound count for a
+    hemoglobin species), for the change of O2 content the remap makes (the plasma's)."""
     zones = sorted(old_mesh.cell_zones)
     if sorted(new_mesh.cell_zones) != zones:
         raise FoamrbcError(f"the new mesh's zones {sorted(new_mesh.cell_zones)} are not the old mesh's {zones}")
@@ -103,11 +117,15 @@ def remap_species(old_mesh: PolyMesh, old_points: np.ndarray, new_mesh: PolyMesh
     source = _nearest_in_zone(np.array([p.mean(0) for p in old_polygons]),
                               np.array([p.mean(0) for p in new_polygons]), old_zone, new_zone, uncovered)
     vol_old, vol_new = cell_volumes(moved), cell_volumes(new_mesh)
-    values, rescale = {}, 0.0
+    mapped_only = np.array([z == PLASMA for z in zones])
+    values, rescale, change = {}, 0.0, 0.0
     for name, old in old_values.items():
         new = _overlap_means(shared, covered, old)
         new[uncovered] = old[source]
         factors = conserving_factors(old, new, vol_old, vol_new, old_zone, new_zone, len(zones))
+        factors[mapped_only] = 1.0
         rescale = max(rescale, float(np.abs(factors - 1).max()))
         values[name] = new * factors[new_zone]
-    return SpeciesRemap(values, rescale, len(uncovered))
+        weight = (o2_weights or {}).get(name, 0.0)
+        change += weight * (float(values[name] @ vol_new) - float(old @ vol_old))
+    return SpeciesRemap(values, rescale, len(uncovered), change)

@@ -66,7 +66,8 @@ def _state(case_part: Path, time_name: str, scene: dict):
 
 def _totals(mesh, volumes, fields, scene) -> dict[str, float]:
     """Per red cell k: total O2 (dissolved in membrane and cytosol + bound: O2 per species x
-    concentration) and heme (4 per tetramer) [mol in the wedge]; and the plasma's O2."""
+    concentration) and heme (4 per tetramer) [mol in the wedge]; and the plasma's O2 (mapped, not
+    conserved: the refit window holds another volume of plasma)."""
     hb = mechanism_for(scene).hemoglobin_species
     sites = max(s.bound_o2 for s in hb)
     out = {"o2_plasma": float((fields["a"] * volumes)[mesh.cell_zones["plasma"]].sum())}
@@ -128,7 +129,12 @@ def test_remesh_conserves_each_red_cells_o2_and_heme(species_run, tmp_path, monk
     # Measured: 7e-16 with the band kept (the overlap alone was off by 3e-15), 1e-15 resampled
     # (the overlap alone off by 7e-4). 1e-12 leaves the fields' 15 written digits room.
     for key in before:
-        assert after[key] == pytest.approx(before[key], rel=1e-12, abs=0), key
+        if key != "o2_plasma":
+            assert after[key] == pytest.approx(before[key], rel=1e-12, abs=0), key
+    # the plasma's change is what the remesh reports (full revolution), for the run's O2 balance
+    revolution = 360.0 / scene["mesh"]["wedge_angle_deg"]
+    assert summary["plasma_o2_change_mol"] == pytest.approx(
+        revolution * (after["o2_plasma"] - before["o2_plasma"]), rel=1e-9, abs=1e-12 * revolution * before["o2_plasma"])
     if resampled:
         assert summary["species_max_rescale"] > 1e-6  # the correction did something here
     # overlap means are within the old values (no negative concentration, no new extreme), up to the

@@ -48,17 +48,19 @@ def test_remap_between_meshes_of_one_tube_keeps_a_uniform_state_and_every_conten
         assert values.min() - 1e-14 <= remap.values[name].min() and remap.values[name].max() <= values.max() + 1e-14
 
 
-def test_remap_onto_a_larger_region_fills_it_and_conserves_by_rescaling(tmp_path):
-    # the new tube is 10 % longer: its last cells overlap nothing and take the nearest old value,
-    # then the content is rescaled onto the larger volume (10 % lower concentration)
+def test_remap_onto_a_larger_window_fills_the_plasma_with_the_nearest_values(tmp_path):
+    # the new tube is 10 % longer, as a camera window refit to cells that drifted apart: its last
+    # cells overlap nothing and take the nearest old value (the window's zero-gradient end). The
+    # plasma is mapped, not rescaled to its old content: a uniform state stays uniform, and the
+    # remap reports the O2 the larger window holds
     old, new = _tube(tmp_path, "old", 10, 0.5), _tube(tmp_path, "new", 11, 0.5)
-    remap = remap_species(old, old.points, new, {"a": np.full(old.n_cells, 2.0)})
+    remap = remap_species(old, old.points, new, {"a": np.full(old.n_cells, 2.0)}, {"a": 1.0})
     assert remap.uncovered_cells > 0
+    np.testing.assert_allclose(remap.values["a"], 2.0, rtol=1e-13)
+    assert remap.max_rescale == 0
     v_old, v_new = cell_volumes(old), cell_volumes(new)
-    assert (remap.values["a"] * v_new).sum() == pytest.approx(2.0 * v_old.sum(), rel=1e-14)
-    np.testing.assert_allclose(remap.values["a"], 2.0 * v_old.sum() / v_new.sum(), rtol=1e-13)
-    assert remap.max_rescale == pytest.approx(1 - 10 / 11, rel=1e-3)
-
+    assert v_new.sum() / v_old.sum() == pytest.approx(1.1, rel=1e-3)
+    assert remap.content_change == pytest.approx(2.0 * (v_new.sum() - v_old.sum()), rel=1e-12)
 
 
 def test_remap_from_a_mesh_with_a_folded_cell_skips_it_and_conserves(tmp_path):
