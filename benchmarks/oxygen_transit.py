@@ -38,11 +38,23 @@ def crossing(x: np.ndarray, y: np.ndarray, level: float) -> float | None:
     return float(np.interp(level, [y[i - 1], y[i]], [x[i - 1], x[i]]))
 
 
-def lowest_saturation(case: Path, results, k: int) -> str:
-    """Where cell k's SO2 is lowest at the last time with species fields written."""
+def written_times(case: Path) -> list[tuple[float, Path, Path]]:
+    """(time, case or remesh archive, time directory) of every written time, the remeshes' archives
+    (``history/remesh-N``, each a case of its own) included, in time order."""
+    cases = [case, *sorted((case / "history").glob("remesh-*"))] if (case / "history").is_dir() else [case]
+    return sorted(((t, c, d) for c in cases for t, d in time_dirs(c) if t > 0), key=lambda item: item[0])
+
+
+def lowest_saturation(case: Path, results, k: int, near_x: float | None = None) -> str:
+    """Where cell k's SO2 is lowest at the last time with species fields written, or at the written
+    time when its centroid was nearest ``near_x`` [m]."""
     mech = case_mechanism(results)
-    for time_s, time_dir in reversed(time_dirs(case)):
-        mesh = mesh_at(case, time_dir)
+    candidates = list(reversed(written_times(case)))
+    if near_x is not None:
+        t, x = results.steps["time_s"], results.cells["centroid_x_m"][:, k]
+        candidates.sort(key=lambda item: abs(np.interp(item[0], t, x) - near_x))
+    for time_s, owner, time_dir in candidates:
+        mesh = mesh_at(owner, time_dir)
         try:
             fields = read_species_fields(time_dir, mech, mesh.n_cells)
         except FileNotFoundError:
@@ -64,7 +76,7 @@ def lowest_saturation(case: Path, results, k: int) -> str:
     return "no written time with species fields"
 
 
-def summary(case: Path) -> None:
+def summary(case: Path, near_x: float | None = None) -> None:
     results = load(case)
     scene = results.scene
     k = middle_cell(results)
@@ -82,7 +94,7 @@ def summary(case: Path) -> None:
     balance = results.steps.get("o2_balance_step")
     if balance is not None and len(balance):
         print(f"  O2 balance residual per step (of the O2 content): largest {np.nanmax(np.abs(balance)):.1e}")
-    print("  " + lowest_saturation(case, results, k))
+    print("  " + lowest_saturation(case, results, k, near_x))
 
 
 def main() -> int:
@@ -91,6 +103,9 @@ def main() -> int:
     ap.add_argument("--scene", default=None, help="scene to make the case from if it does not exist "
                                                   "(default: the case directory's name)")
     ap.add_argument("--summary-only", action="store_true", help="only read the record; do not run")
+    ap.add_argument("--lowest-at", type=float, default=None, metavar="X_UM",
+                    help="where saturation is lowest at the written time when the middle cell was nearest "
+                         "X_UM (default: the last written time; at saturation the field is uniform)")
     args = ap.parse_args()
     if not args.summary_only:
         if not args.case.exists():
@@ -98,7 +113,7 @@ def main() -> int:
         status = cli(["run", str(args.case)])
         if status != 0:
             print(f"foamrbc run ended with status {status}; the summary is of what was computed")
-    summary(args.case)
+    summary(args.case, None if args.lowest_at is None else args.lowest_at * UM)
     return 0
 
 
