@@ -30,6 +30,21 @@ def time_dirs(case_dir: Path | str) -> list[tuple[float, Path]]:
     return sorted(out, key=lambda item: item[0])
 
 
+def locate_time_dir(case_dir: Path | str, name: str) -> tuple[Path, Path] | None:
+    """(the case it belongs to, the directory) of the written time ``name``: the case's own, else
+    the remesh archive that kept it (``history/remesh-N``, each a case of its own with the mesh of
+    its period; a remesh moves the times before it there). None if neither has it."""
+    case_dir = Path(case_dir)
+    if (case_dir / name).is_dir():
+        return case_dir, case_dir / name
+    archives = (case_dir / "history").glob("remesh-*")
+    for archive in sorted(archives, key=lambda a: int(a.name.split("-")[-1]) if a.name.split("-")[-1].isdigit() else -1,
+                          reverse=True):  # the latest first: a remesh time's remapped copy
+        if (archive / name).is_dir():
+            return archive, archive / name
+    return None
+
+
 def mesh_at(case_dir: Path | str, time_dir: Path | None, constant: PolyMesh | None = None) -> PolyMesh:
     """The polyMesh at a written time: its own polyMesh if remeshed, else constant's with moved points.
 

@@ -37,7 +37,7 @@ from ..chemistry.units import MMHG_PA
 from ..foam.fields import read_internal_field
 from ..mesh.measure import PolyMesh
 from . import oxygen, plots, renders
-from .case_mesh import mesh_at
+from .case_mesh import locate_time_dir, mesh_at
 from .derived import derive, local_radius, window_bounds
 from .membrane_profile import outer_membrane_profiles
 from .reader import ProfileSet, Results, load
@@ -145,17 +145,18 @@ def render_case(results: Results, label: str, out_dir: Path, positions_m: list[f
         out.notes.append("no membrane profiles stored: no renders")
         return out
     out_dir.mkdir(parents=True, exist_ok=True)
-    constant = None
+    constants: dict[Path, PolyMesh] = {}
     for i, profile in enumerate(chosen):
         where = f"t = {profile.time_s * 1e3:.4g} ms, cells at x = {profile_position(profile) * 1e6:.2f} µm"
         x_range = view_range(results, profile)
         wall = _wall(results, x_range)
-        time_dir = results.case / profile.source if profile.source else None
+        found = locate_time_dir(results.case, profile.source) if profile.source else None
+        owner, time_dir = found if found else (results.case, None)
         try:
             if time_dir is not None and (time_dir / "U").is_file() and (time_dir / "p").is_file():
-                if constant is None:
-                    constant = mesh_at(results.case, None)
-                mesh = mesh_at(results.case, time_dir if profile.time_s > 0 else None, constant)
+                if owner not in constants:
+                    constants[owner] = mesh_at(owner, None)
+                mesh = mesh_at(owner, time_dir if profile.time_s > 0 else None, constants[owner])
                 section = renders.meridian_slice(mesh, time_dir).within(*x_range)
                 outlines = outer_membrane_profiles(mesh)
                 for field_name, stem, cmap in (("pressure [Pa]", "slice_pressure", "viridis"),
@@ -231,14 +232,14 @@ def render_oxygen(results: Results, label: str, out_dir: Path, positions_m: list
     mech = oxygen.case_mechanism(results)
     k = oxygen.middle_cell(results)
     out_dir.mkdir(parents=True, exist_ok=True)
-    constant = None
+    constants: dict[Path, PolyMesh] = {}
     for i, profile in enumerate(oxygen_profiles(results, positions_m)):
         where = f"t = {profile.time_s * 1e3:.4g} ms, cells at x = {profile_position(profile) * 1e6:.2f} µm"
-        time_dir = results.case / profile.source
+        owner, time_dir = locate_time_dir(results.case, profile.source) or (results.case, results.case / profile.source)
         try:
-            if constant is None:
-                constant = mesh_at(results.case, None)
-            mesh = mesh_at(results.case, time_dir if profile.time_s > 0 else None, constant)
+            if owner not in constants:
+                constants[owner] = mesh_at(owner, None)
+            mesh = mesh_at(owner, time_dir if profile.time_s > 0 else None, constants[owner])
             fields = oxygen.read_species_fields(time_dir, mech, mesh.n_cells)
             if not (time_dir / "U").is_file():
                 raise FileNotFoundError(f"{time_dir}: no velocity U written")
