@@ -37,9 +37,9 @@ def locate_time_dir(case_dir: Path | str, name: str) -> tuple[Path, Path] | None
     case_dir = Path(case_dir)
     if (case_dir / name).is_dir():
         return case_dir, case_dir / name
-    archives = (case_dir / "history").glob("remesh-*")
-    for archive in sorted(archives, key=lambda a: int(a.name.split("-")[-1]) if a.name.split("-")[-1].isdigit() else -1,
-                          reverse=True):  # the latest first: a remesh time's remapped copy
+    # the latest first: a remesh time is in two archives, and the later one holds its remapped copy
+    archives = [a for a in (case_dir / "history").glob("remesh-*") if a.name[len("remesh-"):].isdigit()]
+    for archive in sorted(archives, key=lambda a: int(a.name[len("remesh-"):]), reverse=True):
         if (archive / name).is_dir():
             return archive, archive / name
     return None
