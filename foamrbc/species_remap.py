@@ -59,7 +59,7 @@ class SpeciesRemap:
     values: dict[str, np.ndarray]  # field name -> new cell values
     max_rescale: float  # largest |factor - 1| of the per-zone correction: how far overlap alone was off
     uncovered_cells: int  # new cells overlapping no old cell of their zone (given the nearest one's value)
-    content_change: float = 0.0  # new - old free + bound O2 of the field named O2 [mol per wedge]: the plasma's
+    content_change: float = 0.0  # new - old O2 (free + bound, by o2_weights) [mol per wedge]: the plasma's change
 
 
 def _overlap_means(shared, covered: np.ndarray, old: np.ndarray) -> np.ndarray:
