@@ -18,6 +18,7 @@
     info.velocityChange = 0;
     info.membraneVolumeError = 0;
     info.membraneHourglass = 0;
+    info.membraneFluxMismatch = 0;
     info.volumeCorrection = scalarList(solid.nRedCells(), Zero);
     info.wallTime = runTime.elapsedClockTime();
     info.flowFrozen = true;

@@ -28,6 +28,7 @@ Description
 #include "membraneMeshMotion.H"
 #include "membraneCellVolumes.H"
 #include "membraneHourglass.H"
+#include "membraneFluxMotion.H"
 #include "cameraMeshMotion.H"
 #include "redCellMeasures.H"
 #include "redCellSpecies.H"
@@ -412,7 +413,15 @@ int main(int argc, char *argv[])
             );
             info.membraneHourglass =
                 hourglass.apply(positions, solid.referencePoints(), motion);
-            if (conserveMembraneCells)
+            if (membraneFollowsFlux)
+            {
+                info.membraneFluxMismatch = fluxMotion.apply
+                (
+                    positions, points0, phi, runTime.deltaTValue(),
+                    conserveMembraneCells, motion, info.membraneVolumeError
+                );
+            }
+            else if (conserveMembraneCells)
             {
                 info.membraneVolumeError = membraneVolumes.apply(positions, motion);
             }

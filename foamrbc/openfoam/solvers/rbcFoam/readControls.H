@@ -50,6 +50,9 @@ if (acceleration.active() && residualTolerance > 1e-4)
 const bool conserveVolume = rbcDict.getOrDefault<bool>("conserveVolume", true);
 // keep every membrane cell's volume (membraneCellVolumes says why)
 const bool conserveMembraneCells = rbcDict.getOrDefault<bool>("conserveMembraneCells", true);
+// move the membrane points so that each membrane face sweeps its flux
+// (membraneFluxMotion says why)
+const bool membraneFollowsFlux = rbcDict.getOrDefault<bool>("membraneFollowsFlux", true);
 // fraction of the membrane cells' hourglass mismatch removed per step
 // (membraneHourglass says why; 0 switches it off)
 const scalar hourglassDamping = rbcDict.getOrDefault<scalar>("hourglassDamping", 0.5);

@@ -70,7 +70,7 @@ void Foam::redCellMeasures::open()
         << "time_s,dt_s,p_inlet_Pa,p_outlet_Pa,flow_rate_m3_s,resistance_Pa_s_m3,"
         << "max_non_orthogonality_deg,max_skewness,outer_iterations,"
         << "velocity_change,pressure_residual,momentum_residual,wall_time_s,"
-        << "membrane_cell_volume_error,membrane_hourglass_m,elastic_viscosity_factor";
+        << "membrane_cell_volume_error,membrane_hourglass_m,membrane_flux_mismatch,elastic_viscosity_factor";
     if (camera_)
     {
         header << ",camera_position_m,camera_velocity_m_s,camera_shift_m,window_length_m,"
@@ -189,6 +189,7 @@ void Foam::redCellMeasures::write
         << info.outerIterations << ',' << info.velocityChange << ','
         << info.pressureResidual << ',' << info.momentumResidual << ',' << info.wallTime
         << ',' << info.membraneVolumeError << ',' << info.membraneHourglass
+        << ',' << info.membraneFluxMismatch
         << ',' << info.elasticViscosityFactor;
     if (camera_)
     {

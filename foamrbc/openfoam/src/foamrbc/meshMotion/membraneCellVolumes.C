@@ -5,7 +5,7 @@
 Foam::scalar Foam::membraneCellVolumes::moment
 (
     const labelList& poly,
-    const List<vector2D>& m
+    const UList<vector2D>& m
 )
 {
     // int r dA = 1/6 sum_i (x_i r_j - x_j r_i)(r_i + r_j), j = i + 1
@@ -17,6 +17,24 @@ Foam::scalar Foam::membraneCellVolumes::moment
         sum += (a.x()*b.y() - b.x()*a.y())*(a.y() + b.y());
     }
     return sum/6;
+}
+
+
+Foam::vector2D Foam::membraneCellVolumes::momentGradient
+(
+    const vector2D& prev,
+    const vector2D& self,
+    const vector2D& next
+)
+{
+    const scalar sNext = self.y() + next.y(), sPrev = prev.y() + self.y();
+    const scalar cNext = self.x()*next.y() - next.x()*self.y();
+    const scalar cPrev = prev.x()*self.y() - self.x()*prev.y();
+    return vector2D
+    (
+        (next.y()*sNext - prev.y()*sPrev)/6,
+        (-next.x()*sNext + prev.x()*sPrev + cNext + cPrev)/6
+    );
 }
 
 
@@ -52,6 +70,7 @@ Foam::membraneCellVolumes::membraneCellVolumes
     forAll(initialPoints, i) m[i] = membraneMeshMotion::meridian(initialPoints[i]);
 
     DynamicList<labelList> polys;
+    DynamicList<label> cells;
     DynamicList<scalar> moments;
     for (const label celli : solid.isMembraneCell())
     {
@@ -60,12 +79,14 @@ Foam::membraneCellVolumes::membraneCellVolumes
             if (facei >= fp.start() && facei < fp.start() + fp.size())
             {
                 polys.append(mesh.faces()[facei]);
+                cells.append(celli);
                 moments.append(moment(polys.last(), m));
                 break;
             }
         }
     }
     polygons_.transfer(polys);
+    cells_.transfer(cells);
     moment0_.transfer(moments);
 
     // Back points: the edge-neighbour at the same meridian position
@@ -117,17 +138,11 @@ Foam::scalar Foam::membraneCellVolumes::apply
             scalar g2 = 0;
             forAll(poly, i)
             {
-                const vector2D& prev = m[poly[poly.rcIndex(i)]];
-                const vector2D& self = m[poly[i]];
-                const vector2D& next = m[poly[poly.fcIndex(i)]];
-                const scalar sNext = self.y() + next.y(), sPrev = prev.y() + self.y();
-                const scalar cNext = self.x()*next.y() - next.x()*self.y();
-                const scalar cPrev = prev.x()*self.y() - self.x()*prev.y();
-                g[i] = vector2D
+                g[i] = momentGradient
                 (
-                    (next.y()*sNext - prev.y()*sPrev)/6,
-                    onAxis(poly[i]) ? 0 : (-next.x()*sNext + prev.x()*sPrev + cNext + cPrev)/6
+                    m[poly[poly.rcIndex(i)]], m[poly[i]], m[poly[poly.fcIndex(i)]]
                 );
+                if (onAxis(poly[i])) g[i].y() = 0;
                 g2 += magSqr(g[i]);
             }
             if (g2 < VSMALL) continue;

@@ -45,15 +45,29 @@ class membraneCellVolumes
     //- Ordered points of each membrane cell's front wedge face
     List<labelList> polygons_;
 
+    //- The membrane cell of each polygon
+    labelList cells_;
+
     //- Front point of every point (itself on the front plane and the axis)
     labelList frontTwin_;
 
     //- int r dA of each polygon on the initial mesh
     scalarField moment0_;
 
-    static scalar moment(const labelList& poly, const List<vector2D>& m);
-
 public:
+
+    //- int r dA of the polygon poly of meridian positions m (positive when
+    //  counter-clockwise in (x, r)); a wedge cell's volume is sin(theta) times it
+    static scalar moment(const labelList& poly, const UList<vector2D>& m);
+
+    //- Gradient of int r dA with respect to the vertex self of a polygon,
+    //  between its neighbours prev and next
+    static vector2D momentGradient
+    (
+        const vector2D& prev,
+        const vector2D& self,
+        const vector2D& next
+    );
 
     membraneCellVolumes
     (
@@ -66,6 +80,12 @@ public:
 
     //- Ordered points of each membrane cell's front wedge face
     const List<labelList>& polygons() const { return polygons_; }
+
+    //- The membrane cell of each polygon
+    const labelList& cells() const { return cells_; }
+
+    //- int r dA of each polygon on the initial mesh
+    const scalarField& initialMoments() const { return moment0_; }
 
     //- Put every back-plane point at its front twin's meridian position
     void alignTwins(pointField& x, const membraneMeshMotion& motion) const;

@@ -1,0 +1,261 @@
+#include "membraneFluxMotion.H"
+#include "membraneMeshMotion.H"
+
+Foam::membraneFluxMotion::membraneFluxMotion
+(
+    const membraneCellVolumes& cells,
+    const membraneSolid& solid
+)
+:
+    cells_(cells),
+    wedgeFactor_(0),
+    momentScale_(0)
+{
+    const fvMesh& mesh = cells.mesh();
+    const pointField& points = mesh.points();
+    List<vector2D> m(points.size());
+    forAll(points, i) m[i] = membraneMeshMotion::meridian(points[i]);
+
+    bitSet isRedCell(mesh.nCells());
+    isRedCell.set(cells.cells());
+    for (label k = 0; k < solid.nRedCells(); ++k)
+    {
+        isRedCell.set(solid.cytosolCells(k));
+    }
+
+    DynamicList<Pair<label>> edges;
+    DynamicList<label> faces;
+    DynamicList<scalar> signs;
+    scalar volume = 0, moment = 0;
+    forAll(cells.polygons(), c)
+    {
+        const labelList& poly = cells.polygons()[c];
+        const label celli = cells.cells()[c];
+        volume += mesh.V()[celli];
+        moment += membraneCellVolumes::moment(poly, m);
+
+        forAll(poly, i)
+        {
+            const label p = poly[i], q = poly[poly.fcIndex(i)];
+            for (const label facei : mesh.cells()[celli])
+            {
+                // the edge's side face (the wedge faces through p and q are
+                // boundary faces), where the membrane meets the plasma
+                const face& f = mesh.faces()[facei];
+                if (!mesh.isInternalFace(facei) || !f.found(p) || !f.found(q)) continue;
+                const label other =
+                    mesh.faceOwner()[facei] == celli
+                  ? mesh.faceNeighbour()[facei] : mesh.faceOwner()[facei];
+                if (isRedCell.test(other)) break;
+
+                const vector& Cf = mesh.faceCentres()[facei];
+                const vector& Sf = mesh.faceAreas()[facei];
+                const scalar rc = Foam::sqrt(sqr(Cf.y()) + sqr(Cf.z()));
+                const vector2D normal(Sf.x(), (Sf.y()*Cf.y() + Sf.z()*Cf.z())/max(rc, VSMALL));
+                const vector2D t(m[q] - m[p]);
+                edges.append(Pair<label>(p, q));
+                faces.append(facei);
+                signs.append((vector2D(-t.y(), t.x()) & normal) > 0 ? 1 : -1);
+                break;
+            }
+        }
+    }
+    edges_.transfer(edges);
+    faces_.transfer(faces);
+    signs_.transfer(signs);
+    if (cells.polygons().size())
+    {
+        wedgeFactor_ = volume/moment;
+        momentScale_ = moment/cells.polygons().size();
+    }
+}
+
+
+Foam::scalar Foam::membraneFluxMotion::apply
+(
+    pointField& x,
+    const pointField& x0,
+    const surfaceScalarField& phi,
+    scalar dt,
+    bool keepCells,
+    const membraneMeshMotion& motion,
+    scalar& cellVolumeError
+) const
+{
+    cellVolumeError = 0;
+    const List<labelList>& polygons = cells_.polygons();
+    if (polygons.empty()) return 0;
+
+    // Rows: the outer faces' swept volumes, then the cells' volumes. A
+    // face's row acts on (q, p) of the quadrilateral p0 q0 q p it sweeps.
+    const label nFaces = edges_.size();
+    const label nRows = nFaces + (keepCells ? polygons.size() : 0);
+    List<labelList> rowPoints(nRows);
+    scalarField target(nRows);
+    forAll(edges_, e)
+    {
+        rowPoints[e] = labelList({edges_[e].second(), edges_[e].first()});
+        target[e] = signs_[e]*phi[faces_[e]]*dt/wedgeFactor_;
+    }
+    for (label c = 0; nFaces + c < nRows; ++c)
+    {
+        rowPoints[nFaces + c] = polygons[c];
+        target[nFaces + c] = cells_.initialMoments()[c];
+    }
+
+    List<vector2D> m(x.size()), m0(x0.size());
+    for (const labelList& poly : polygons)
+    {
+        for (const label p : poly)
+        {
+            m[p] = membraneMeshMotion::meridian(x[p]);
+            m0[p] = membraneMeshMotion::meridian(x0[p]);
+        }
+    }
+    const scalar rTol = 1e-9*cells_.mesh().bounds().mag();
+
+    const labelList corners(identity(4));
+    List<vector2D> quad(4);
+    List<List<vector2D>> gradient(nRows);
+    scalarField residual(nRows);
+    // residuals and gradients at m; the largest face and cell errors
+    auto linearise = [&](scalar& faceError, scalar& cellError)
+    {
+        faceError = 0;
+        cellError = 0;
+        for (label row = 0; row < nRows; ++row)
+        {
+            List<vector2D>& g = gradient[row];
+            const labelList& pts = rowPoints[row];
+            g.setSize(pts.size());
+            if (row < nFaces)
+            {
+                const label q = pts[0], p = pts[1];
+                quad[0] = m0[p]; quad[1] = m0[q]; quad[2] = m[q]; quad[3] = m[p];
+                residual[row] = membraneCellVolumes::moment(corners, quad) - target[row];
+                g[0] = membraneCellVolumes::momentGradient(quad[1], quad[2], quad[3]);
+                g[1] = membraneCellVolumes::momentGradient(quad[2], quad[3], quad[0]);
+                faceError = max(faceError, mag(residual[row]));
+            }
+            else
+            {
+                residual[row] = membraneCellVolumes::moment(pts, m) - target[row];
+                forAll(pts, i)
+                {
+                    g[i] = membraneCellVolumes::momentGradient
+                    (
+                        m[pts[pts.rcIndex(i)]], m[pts[i]], m[pts[pts.fcIndex(i)]]
+                    );
+                }
+                cellError = max(cellError, mag(residual[row]/target[row]));
+            }
+            forAll(pts, i)
+            {
+                if (m0[pts[i]].y() < rTol) g[i].y() = 0;
+            }
+        }
+    };
+
+    // delta = J^T y on the membrane points, and J delta
+    List<vector2D> delta(m.size(), Zero);
+    auto applyJt = [&](const scalarField& y)
+    {
+        for (const labelList& pts : rowPoints)
+        {
+            for (const label p : pts) delta[p] = Zero;
+        }
+        for (label row = 0; row < nRows; ++row)
+        {
+            forAll(rowPoints[row], i)
+            {
+                delta[rowPoints[row][i]] += y[row]*gradient[row][i];
+            }
+        }
+    };
+    auto applyJJt = [&](const scalarField& y, scalarField& out)
+    {
+        applyJt(y);
+        for (label row = 0; row < nRows; ++row)
+        {
+            out[row] = 0;
+            forAll(rowPoints[row], i)
+            {
+                out[row] += gradient[row][i] & delta[rowPoints[row][i]];
+            }
+        }
+    };
+
+    // Cell rows are relative, face rows absolute: scale both to the moment
+    // of a membrane cell for the convergence test
+    auto worstScaled = [&](scalar faceError, scalar cellError)
+    {
+        return max(faceError/momentScale_, cellError);
+    };
+    scalar faceError, cellError;
+    linearise(faceError, cellError);
+    const scalar firstFaceError = faceError/momentScale_;
+    cellVolumeError = cellError;
+
+    // Gauss-Newton: each linear step is the smallest move that meets the
+    // linearised constraints, by conjugate gradients on J J^T y = -residual
+    // (sparse: rows couple through shared points; Jacobi preconditioner)
+    const scalar tolerance = 1e-10;
+    scalarField y(nRows), r(nRows), z(nRows), d(nRows), Ad(nRows), diagonal(nRows);
+    for (label newton = 0; newton < 10 && worstScaled(faceError, cellError) > tolerance; ++newton)
+    {
+        for (label row = 0; row < nRows; ++row)
+        {
+            diagonal[row] = 0;
+            for (const vector2D& g : gradient[row]) diagonal[row] += magSqr(g);
+            diagonal[row] = max(diagonal[row], VSMALL);
+        }
+        y = 0;
+        r = -residual;
+        z = r/diagonal;
+        d = z;
+        scalar rz = sum(r*z);
+        // to well below the tolerance, or to round-off
+        const scalar stop = max(1e-3*tolerance*momentScale_, 1e-13*max(mag(r)));
+        for (label iter = 0; iter < 5000 && max(mag(r)) > stop; ++iter)
+        {
+            applyJJt(d, Ad);
+            const scalar dAd = sum(d*Ad);
+            // converged to round-off, or J J^T singular along d
+            if (!(dAd > 0) || !(rz > 0)) break;
+            const scalar alpha = rz/dAd;
+            y += alpha*d;
+            r -= alpha*Ad;
+            z = r/diagonal;
+            const scalar rzNew = sum(r*z);
+            d = z + (rzNew/rz)*d;
+            rz = rzNew;
+        }
+        applyJt(y);
+        for (const labelList& poly : polygons)
+        {
+            for (const label p : poly)
+            {
+                m[p] += delta[p];
+                delta[p] = Zero;   // a point of several polygons moves once
+            }
+        }
+        linearise(faceError, cellError);
+    }
+    if (worstScaled(faceError, cellError) > 1e-6)
+    {
+        WarningInFunction
+            << "membrane flux projection stopped at a face error of "
+            << faceError/momentScale_ << " and a cell volume error of " << cellError
+            << " (tolerance " << tolerance << ")" << endl;
+    }
+
+    for (const labelList& poly : polygons)
+    {
+        for (const label p : poly)
+        {
+            x[p] = motion.onWedge(p, m[p].x(), m[p].y());
+        }
+    }
+    cells_.alignTwins(x, motion);
+    return firstFaceError;
+}
