@@ -5,7 +5,7 @@ seed's cell from -650 um through the in-vivo-like capillary) with `foamrbc run`,
 resumes, and prints from its ``steps.csv``:
   * steps, remeshes, rbcFoam wall time and wall time per 100 um of travel;
   * the volume record: |V/V0 - 1| (held by the dilation) and the corrections it took, largest per
-    step and net over the run (the honest measure of what the point motion loses);
+    step and net over the run (the honest measure of what the point motion gains or loses);
   * for the middle cell (of 1, 3 or 5): L/D, the cell velocity and its ratio to the mean plasma
     velocity Q/(pi R(x)^2), and what the cells add to the window's resistance dp/Q over the
     plasma-only Poiseuille resistance, in the straight part upstream, at each local minimum and
@@ -100,7 +100,7 @@ def summary(case: Path, scene: dict) -> None:
           f"{remeshes} remeshes, rbcFoam wall {wall:.0f} s ({wall / ((x[-1] - x[0]) / 100):.0f} s per 100 um)")
     for k, (volume, correction) in enumerate(zip(volumes, corrections)):
         print(f"cell {k} volume: max |V/V0 - 1| {np.abs(volume / volume[0] - 1).max():.1e}; correction largest "
-              f"per step {np.abs(correction).max():.1e}, net {np.prod(1 + correction) - 1:+.2%}")
+              f"per step {np.abs(correction).max():.1e}, net {np.prod(1 + correction) - 1:+.2e}")
     if n_cells > 1:
         print(f"sections by cell {mid} (the middle one):")
     cap = scene["capillary"]

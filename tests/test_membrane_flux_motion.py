@@ -4,9 +4,11 @@ Checked from the written case, independently of the solver's own bookkeeping: fo
 volume every outer membrane face sweeps is computed in 3D from its points before and after the
 step (the points move on straight lines, so the swept volume is the time integral of the mean
 vertex displacement against the face's area vector, quadratic in time: Simpson's rule is exact),
-and compared with phi dt, the step's face flux. With the flux-following motion they agree to the
-projection's tolerance and the red cell keeps its volume with the restoring dilation switched
-off; with the points moved by interpolated velocities alone they do not, and it does not.
+and compared with phi dt, the step's face flux, in the smooth modes cos(k pi s) along the outer
+surface (s its arc length) that rbcFoam makes follow the flux (RBC membraneFluxModes, 4). With the
+flux-following motion they agree to the projection's tolerance and the red cell keeps its volume
+with the restoring dilation switched off; with the points moved by interpolated velocities alone
+they do not, and it does not.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ pytestmark = [pytest.mark.openfoam, pytest.mark.build,
               pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
 
 STEPS = 4
+MODES = 4   # rbcFoam's default membraneFluxModes
 
 
 def _run(directory, follows_flux: bool):
@@ -78,23 +81,55 @@ def _swept_volumes(mesh, faces, before, after):
     return swept
 
 
+def _outer_surface_modes(mesh, faces):
+    """Weights (MODES, n) of the outer faces in the modes cos(k pi s), s the arc length to a
+    face's middle along the surface from one axis end, over the surface's length."""
+    offsets = np.concatenate([[0], np.cumsum(mesh.face_sizes)])
+    meridian = np.column_stack([mesh.points[:, 0], np.hypot(mesh.points[:, 1], mesh.points[:, 2])])
+    # a face's two meridian positions (its front and back points share them)
+    ends = []
+    for f in faces:
+        keys = {tuple(np.round(meridian[p] * 1e12).astype(int)) for p in mesh.face_points[offsets[f]:offsets[f + 1]]}
+        assert len(keys) == 2, keys
+        ends.append(sorted(keys))
+    touching = {}
+    for i, pair in enumerate(ends):
+        for key in pair:
+            touching.setdefault(key, []).append(i)
+    start = next(key for key, fs in touching.items() if len(fs) == 1)
+    order, arc, length, key = [], [], 0.0, start
+    while len(order) < len(faces):
+        i = next(f for f in touching[key] if f not in order)
+        other = ends[i][1] if ends[i][0] == key else ends[i][0]
+        step = np.linalg.norm(np.subtract(other, key)) * 1e-12
+        order.append(i)
+        arc.append(length + step / 2)
+        length += step
+        key = other
+    s = np.empty(len(faces))
+    s[order] = np.array(arc) / length
+    return np.cos(np.pi * np.arange(MODES)[:, None] * s[None, :])
+
+
 def _sweep_mismatch(case):
-    """Per step: the largest |swept volume - phi dt| over the outer membrane faces, relative to
-    the largest |phi dt| of the step."""
+    """Per step: the largest |mode of (swept volume - phi dt)| over the outer membrane faces'
+    smooth modes, relative to the step's sum of |phi dt|."""
     mesh = read_polymesh(case / "constant" / "polyMesh")
     faces = outer_membrane_faces(mesh, 0)
+    # swept volumes and fluxes along the faces' normals; the modes take them outward
+    outward = np.where(np.isin(mesh.owner[faces], mesh.cell_zones["membrane_0"]), 1.0, -1.0)
+    modes = _outer_surface_modes(mesh, faces) * outward
     times = _times(case)
     assert len(times) == STEPS + 1, [t.name for t in times]
-    mismatches, sweeps = [], []
+    mismatches = []
     for before_dir, after_dir in zip(times, times[1:]):
         before = mesh.points if before_dir.name == "0" else read_points(before_dir / "polyMesh" / "points")
         after = read_points(after_dir / "polyMesh" / "points")
         dt = float(after_dir.name) - float(before_dir.name)
         flux = read_internal_field(after_dir / "phi")[faces] * dt
         swept = _swept_volumes(mesh, faces, before, after)
-        mismatches.append(np.abs(swept - flux).max() / np.abs(flux).max())
-        sweeps.append(np.abs(flux).max())
-    return np.array(mismatches), np.array(sweeps)
+        mismatches.append(np.abs(modes @ (swept - flux)).max() / np.abs(flux).sum())
+    return np.array(mismatches)
 
 
 def _volumes(case):
@@ -106,9 +141,9 @@ def _volumes(case):
 
 
 def test_outer_surface_sweeps_its_flux_and_the_cell_keeps_its_volume(cases):
-    mismatch, sweep = _sweep_mismatch(cases[True])
-    # the projection stops at 1e-10 of a membrane cell's int r dA per face, and the points are
-    # written with 15 digits (measured: 6e-12 of the largest sweep); 1e-6 leaves room for both
+    mismatch = _sweep_mismatch(cases[True])
+    # the projection stops at 1e-10 of a membrane cell's int r dA per mode, and the points are
+    # written with 15 digits (measured: 2e-10 of the sum of |phi dt|); 1e-6 leaves room for both
     assert mismatch.max() < 1e-6, mismatch
     # the volume then changes by dt times the net flux into the cell, the pressure equation's
     # residual (measured: 3e-12 here, 1e-12 per step on the straight 8.5 um capillary)
@@ -117,8 +152,8 @@ def test_outer_surface_sweeps_its_flux_and_the_cell_keeps_its_volume(cases):
 
 def test_interpolated_point_motion_does_not(cases):
     # the same steps with the points moved by the interpolated cell velocities: the faces sweep
-    # something else than their fluxes (measured: 0.45 % of the largest sweep at the first step,
-    # 0.74 % at the fourth), and the cell's volume drifts (+1.6e-4 per step)
-    mismatch, _ = _sweep_mismatch(cases[False])
+    # something else than their fluxes (measured: 2.5e-3 in the smooth modes), and the volume
+    # drifts (+1.6e-4 per step)
+    mismatch = _sweep_mismatch(cases[False])
     assert mismatch.max() > 1e-3, mismatch
     assert np.abs(_volumes(cases[False])).max() > 1e-7

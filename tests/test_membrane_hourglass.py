@@ -36,8 +36,11 @@ def _hourglass_series(root, omega: float, spike_m: float) -> np.ndarray:
     case = root / f"omega{omega:g}-spike{spike_m:g}"
     make_case(resolve(raw, base_dir=base_dir), case, progress=lambda *_: None)
     # the membrane cell volume projection would hold the spike (its cells' volumes on the initial
-    # mesh are its targets): off, so the damping is seen on its own
-    set_rbc_controls(case, {"hourglassDamping": omega, "conserveMembraneCells": False})
+    # mesh are its targets; with it the damped spike falls 6.8 -> 2.0 nm in 6 steps, not 0.97),
+    # and so would the outer surface's flux projection, which takes the cells' volumes with it:
+    # both off, so the damping is seen on its own
+    set_rbc_controls(case, {"hourglassDamping": omega, "conserveMembraneCells": False,
+                            "membraneFollowsFlux": False})
     if spike_m:
         # the outermost node of the cell's outer surface (and its twin on the other wedge plane)
         # moves radially outward on the initial mesh; its reference position stays (written here,

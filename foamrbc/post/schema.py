@@ -60,7 +60,7 @@ DESCRIPTIONS = {
                             "before rbcFoam damped that hourglass mismatch",
     "membrane_flux_mismatch": "largest difference between the volume an outer membrane face swept in the step's "
                               "point motion and its flux times dt, over a membrane cell's volume, before rbcFoam "
-                              "made the outer surface sweep its fluxes (RBC membraneFollowsFlux)",
+                              "made the outer surface's smooth modes follow the fluxes (RBC membraneFollowsFlux)",
     "elastic_viscosity_factor": "the factor k of the implicit elastic viscosity k 2 W1 dt the step converged with "
                                 "(raised on a step that did not converge, see RBC maxElasticViscosityFactor)",
     "camera_position_m": "camera position m_c (lab frame)",

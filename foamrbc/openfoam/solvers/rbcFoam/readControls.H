@@ -53,6 +53,9 @@ const bool conserveMembraneCells = rbcDict.getOrDefault<bool>("conserveMembraneC
 // move the membrane points so that each membrane face sweeps its flux
 // (membraneFluxMotion says why)
 const bool membraneFollowsFlux = rbcDict.getOrDefault<bool>("membraneFollowsFlux", true);
+// smooth modes of the outer surface that follow its fluxes (cos(k pi s),
+// k < membraneFluxModes): the hourglass damping acts on the rest
+const label membraneFluxModes = rbcDict.getOrDefault<label>("membraneFluxModes", 4);
 // fraction of the membrane cells' hourglass mismatch removed per step
 // (membraneHourglass says why; 0 switches it off)
 const scalar hourglassDamping = rbcDict.getOrDefault<scalar>("hourglassDamping", 0.5);

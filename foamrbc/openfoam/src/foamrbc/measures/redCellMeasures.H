@@ -39,8 +39,8 @@ struct stepInfo
     //- Largest hourglass mismatch of a membrane point before membraneHourglass
     //  damped it [m]
     scalar membraneHourglass = 0;
-    //- Largest mismatch between a membrane face's swept volume and its flux
-    //  before membraneFluxMotion, over a membrane cell's volume
+    //- Largest mismatch between an outer membrane face's swept volume and
+    //  its flux before membraneFluxMotion, over a membrane cell's volume
     scalar membraneFluxMismatch = 0;
 
     //- The elastic viscosity factor the step converged with

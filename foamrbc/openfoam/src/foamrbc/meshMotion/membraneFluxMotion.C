@@ -4,7 +4,8 @@
 Foam::membraneFluxMotion::membraneFluxMotion
 (
     const membraneCellVolumes& cells,
-    const membraneSolid& solid
+    const membraneSolid& solid,
+    label nModes
 )
 :
     cells_(cells),
@@ -63,6 +64,71 @@ Foam::membraneFluxMotion::membraneFluxMotion
     edges_.transfer(edges);
     faces_.transfer(faces);
     signs_.transfer(signs);
+
+    if (nModes < 1)
+    {
+        FatalErrorInFunction
+            << "RBC membraneFluxModes = " << nModes
+            << ": the number of smooth modes of the outer surface that follow the"
+            << " fluxes must be >= 1" << exit(FatalError);
+    }
+    // Each red cell's outer surface is a chain of edges from the axis to
+    // the axis: walk it from an end, and weigh its edges by the modes
+    // cos(k pi s), s the arc length to the edge's middle over the chain's
+    List<DynamicList<label>> pointEdges(points.size());
+    forAll(edges_, e)
+    {
+        pointEdges[edges_[e].first()].append(e);
+        pointEdges[edges_[e].second()].append(e);
+    }
+    bitSet visited(edges_.size());
+    DynamicList<labelList> modeEdges;
+    DynamicList<scalarField> modeWeights;
+    auto walk = [&](label e, label from)
+    {
+        DynamicList<label> chain;
+        DynamicList<scalar> arc;
+        scalar length = 0;
+        while (e >= 0 && !visited.test(e))
+        {
+            visited.set(e);
+            const label to = edges_[e].first() == from ? edges_[e].second() : edges_[e].first();
+            const scalar l = mag(m[to] - m[from]);
+            chain.append(e);
+            arc.append(length + 0.5*l);
+            length += l;
+            label next = -1;
+            for (const label f : pointEdges[to])
+            {
+                if (!visited.test(f)) next = f;
+            }
+            from = to;
+            e = next;
+        }
+        for (label k = 0; k < min(nModes, chain.size()); ++k)
+        {
+            scalarField w(chain.size());
+            forAll(chain, i)
+            {
+                w[i] = Foam::cos(k*constant::mathematical::pi*arc[i]/length);
+            }
+            modeEdges.append(chain);
+            modeWeights.append(w);
+        }
+    };
+    forAll(pointEdges, p)
+    {
+        if (pointEdges[p].size() == 1 && !visited.test(pointEdges[p][0]))
+        {
+            walk(pointEdges[p][0], p);
+        }
+    }
+    forAll(edges_, e)
+    {
+        if (!visited.test(e)) walk(e, edges_[e].first());   // a closed surface
+    }
+    modeEdges_.transfer(modeEdges);
+    modeWeights_.transfer(modeWeights);
     if (cells.polygons().size())
     {
         wedgeFactor_ = volume/moment;
@@ -86,16 +152,28 @@ Foam::scalar Foam::membraneFluxMotion::apply
     const List<labelList>& polygons = cells_.polygons();
     if (polygons.empty()) return 0;
 
-    // Rows: the outer faces' swept volumes, then the cells' volumes. A
-    // face's row acts on (q, p) of the quadrilateral p0 q0 q p it sweeps.
-    const label nFaces = edges_.size();
+    // Rows: the outer surface's modes of swept volume minus flux, then the
+    // cells' volumes. A face acts on (q, p) of the quadrilateral p0 q0 q p
+    // it sweeps; a mode's row lists its faces one after the other.
+    const label nFaces = modeEdges_.size();
     const label nRows = nFaces + (keepCells ? polygons.size() : 0);
     List<labelList> rowPoints(nRows);
-    scalarField target(nRows);
+    scalarField target(nRows, Zero);
+    scalarField faceTarget(edges_.size());
     forAll(edges_, e)
     {
-        rowPoints[e] = labelList({edges_[e].second(), edges_[e].first()});
-        target[e] = signs_[e]*phi[faces_[e]]*dt/wedgeFactor_;
+        faceTarget[e] = signs_[e]*phi[faces_[e]]*dt/wedgeFactor_;
+    }
+    forAll(modeEdges_, row)
+    {
+        const labelList& es = modeEdges_[row];
+        rowPoints[row].setSize(2*es.size());
+        forAll(es, i)
+        {
+            rowPoints[row][2*i] = edges_[es[i]].second();
+            rowPoints[row][2*i + 1] = edges_[es[i]].first();
+            target[row] += modeWeights_[row][i]*faceTarget[es[i]];
+        }
     }
     for (label c = 0; nFaces + c < nRows; ++c)
     {
@@ -118,10 +196,11 @@ Foam::scalar Foam::membraneFluxMotion::apply
     List<vector2D> quad(4);
     List<List<vector2D>> gradient(nRows);
     scalarField residual(nRows);
-    // residuals and gradients at m; the largest face and cell errors
-    auto linearise = [&](scalar& faceError, scalar& cellError)
+    // residuals and gradients at m; the largest face, block and cell errors
+    auto linearise = [&](scalar& faceError, scalar& modeError, scalar& cellError)
     {
         faceError = 0;
+        modeError = 0;
         cellError = 0;
         for (label row = 0; row < nRows; ++row)
         {
@@ -130,12 +209,19 @@ Foam::scalar Foam::membraneFluxMotion::apply
             g.setSize(pts.size());
             if (row < nFaces)
             {
-                const label q = pts[0], p = pts[1];
-                quad[0] = m0[p]; quad[1] = m0[q]; quad[2] = m[q]; quad[3] = m[p];
-                residual[row] = membraneCellVolumes::moment(corners, quad) - target[row];
-                g[0] = membraneCellVolumes::momentGradient(quad[1], quad[2], quad[3]);
-                g[1] = membraneCellVolumes::momentGradient(quad[2], quad[3], quad[0]);
-                faceError = max(faceError, mag(residual[row]));
+                residual[row] = -target[row];
+                const scalarField& w = modeWeights_[row];
+                for (label i = 0; i < pts.size(); i += 2)
+                {
+                    const label q = pts[i], p = pts[i + 1];
+                    quad[0] = m0[p]; quad[1] = m0[q]; quad[2] = m[q]; quad[3] = m[p];
+                    const scalar swept = membraneCellVolumes::moment(corners, quad);
+                    residual[row] += w[i/2]*swept;
+                    g[i] = w[i/2]*membraneCellVolumes::momentGradient(quad[1], quad[2], quad[3]);
+                    g[i + 1] = w[i/2]*membraneCellVolumes::momentGradient(quad[2], quad[3], quad[0]);
+                    faceError = max(faceError, mag(swept - faceTarget[modeEdges_[row][i/2]]));
+                }
+                modeError = max(modeError, mag(residual[row]));
             }
             else
             {
@@ -187,12 +273,12 @@ Foam::scalar Foam::membraneFluxMotion::apply
 
     // Cell rows are relative, face rows absolute: scale both to the moment
     // of a membrane cell for the convergence test
-    auto worstScaled = [&](scalar faceError, scalar cellError)
+    auto worstScaled = [&](scalar modeError, scalar cellError)
     {
-        return max(faceError/momentScale_, cellError);
+        return max(modeError/momentScale_, cellError);
     };
-    scalar faceError, cellError;
-    linearise(faceError, cellError);
+    scalar faceError, modeError, cellError;
+    linearise(faceError, modeError, cellError);
     const scalar firstFaceError = faceError/momentScale_;
     cellVolumeError = cellError;
 
@@ -201,7 +287,7 @@ Foam::scalar Foam::membraneFluxMotion::apply
     // (sparse: rows couple through shared points; Jacobi preconditioner)
     const scalar tolerance = 1e-10;
     scalarField y(nRows), r(nRows), z(nRows), d(nRows), Ad(nRows), diagonal(nRows);
-    for (label newton = 0; newton < 10 && worstScaled(faceError, cellError) > tolerance; ++newton)
+    for (label newton = 0; newton < 10 && worstScaled(modeError, cellError) > tolerance; ++newton)
     {
         for (label row = 0; row < nRows; ++row)
         {
@@ -239,13 +325,13 @@ Foam::scalar Foam::membraneFluxMotion::apply
                 delta[p] = Zero;   // a point of several polygons moves once
             }
         }
-        linearise(faceError, cellError);
+        linearise(faceError, modeError, cellError);
     }
-    if (worstScaled(faceError, cellError) > 1e-6)
+    if (worstScaled(modeError, cellError) > 1e-6)
     {
         WarningInFunction
-            << "membrane flux projection stopped at a face error of "
-            << faceError/momentScale_ << " and a cell volume error of " << cellError
+            << "membrane flux projection stopped at a mode error of "
+            << modeError/momentScale_ << " and a cell volume error of " << cellError
             << " (tolerance " << tolerance << ")" << endl;
     }
 
