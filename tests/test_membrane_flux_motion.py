@@ -5,7 +5,7 @@ volume every outer membrane face sweeps is computed in 3D from its points before
 step (the points move on straight lines, so the swept volume is the time integral of the mean
 vertex displacement against the face's area vector, quadratic in time: Simpson's rule is exact),
 and compared with phi dt, the step's face flux, in the smooth modes cos(k pi s) along the outer
-surface (s its arc length) that rbcFoam makes follow the flux (RBC membraneFluxModes, 4). With the
+surface (s its arc length) that rbcFoam makes follow the flux (RBC membraneFluxModes, 4 here). With the
 flux-following motion they agree to the projection's tolerance and the red cell keeps its volume
 with the restoring dilation switched off; with the points moved by interpolated velocities alone
 they do not, and it does not.
@@ -32,7 +32,8 @@ pytestmark = [pytest.mark.openfoam, pytest.mark.build,
               pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
 
 STEPS = 4
-MODES = 4   # rbcFoam's default membraneFluxModes
+# more than rbcFoam's default (1: the cell's volume), to check the modes' machinery
+MODES = 4
 
 
 def _run(directory, follows_flux: bool):
@@ -42,7 +43,8 @@ def _run(directory, follows_flux: bool):
     case = directory / ("flux" if follows_flux else "interpolated")
     make_case(resolve(raw, base_dir=base), case, progress=lambda *_: None)
     # the dilation off: the volume recorded is the one the motion keeps
-    set_rbc_controls(case, {"conserveVolume": False, "membraneFollowsFlux": follows_flux})
+    set_rbc_controls(case, {"conserveVolume": False, "membraneFollowsFlux": follows_flux,
+                            "membraneFluxModes": MODES})
     run_program("rbcFoam", case, env=built_env())
     return case
 

@@ -27,7 +27,10 @@ autoPtr<membraneMeshMotion> motionPtr(cameraMeshMotion::New(mesh, solid));
 membraneMeshMotion& motion = motionPtr();
 membraneCellVolumes membraneVolumes(mesh, solid, membraneSolid::initialPoints(mesh));
 const membraneHourglass hourglass(membraneVolumes, hourglassDamping);
-const membraneFluxMotion fluxMotion(membraneVolumes, solid, membraneFluxModes);
+const membraneFluxMotion fluxMotion
+(
+    membraneVolumes, solid, membraneSolid::initialPoints(mesh), membraneFluxModes
+);
 const cameraMeshMotion* camera = dynamic_cast<const cameraMeshMotion*>(&motion);
 redCellMeasures measures(mesh, solid, camera != nullptr);
 

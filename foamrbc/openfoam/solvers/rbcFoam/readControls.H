@@ -50,12 +50,14 @@ if (acceleration.active() && residualTolerance > 1e-4)
 const bool conserveVolume = rbcDict.getOrDefault<bool>("conserveVolume", true);
 // keep every membrane cell's volume (membraneCellVolumes says why)
 const bool conserveMembraneCells = rbcDict.getOrDefault<bool>("conserveMembraneCells", true);
-// move the membrane points so that each membrane face sweeps its flux
-// (membraneFluxMotion says why)
+// move the membrane points so that the outer surface sweeps its fluxes, in
+// smooth modes, and the red cell keeps its volume (membraneFluxMotion says why)
 const bool membraneFollowsFlux = rbcDict.getOrDefault<bool>("membraneFollowsFlux", true);
 // smooth modes of the outer surface that follow its fluxes (cos(k pi s),
-// k < membraneFluxModes): the hourglass damping acts on the rest
-const label membraneFluxModes = rbcDict.getOrDefault<label>("membraneFluxModes", 4);
+// k < membraneFluxModes). 1: the red cell's volume only; 4 also bent the
+// shape by the membrane's spurious face fluxes where it expands after a
+// constriction (capillary-1, skewness 1.5 -> 4, L/D -7 %)
+const label membraneFluxModes = rbcDict.getOrDefault<label>("membraneFluxModes", 1);
 // fraction of the membrane cells' hourglass mismatch removed per step
 // (membraneHourglass says why; 0 switches it off)
 const scalar hourglassDamping = rbcDict.getOrDefault<scalar>("hourglassDamping", 0.5);

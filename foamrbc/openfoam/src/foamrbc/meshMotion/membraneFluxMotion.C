@@ -5,6 +5,7 @@ Foam::membraneFluxMotion::membraneFluxMotion
 (
     const membraneCellVolumes& cells,
     const membraneSolid& solid,
+    const pointField& initialPoints,
     label nModes
 )
 :
@@ -16,6 +17,10 @@ Foam::membraneFluxMotion::membraneFluxMotion
     const pointField& points = mesh.points();
     List<vector2D> m(points.size());
     forAll(points, i) m[i] = membraneMeshMotion::meridian(points[i]);
+    // the modes' arc lengths and the tolerance's scale from the initial
+    // mesh, so that a restarted run constrains what the uninterrupted did
+    List<vector2D> m0(initialPoints.size());
+    forAll(initialPoints, i) m0[i] = membraneMeshMotion::meridian(initialPoints[i]);
 
     bitSet isRedCell(mesh.nCells());
     isRedCell.set(cells.cells());
@@ -27,13 +32,14 @@ Foam::membraneFluxMotion::membraneFluxMotion
     DynamicList<Pair<label>> edges;
     DynamicList<label> faces;
     DynamicList<scalar> signs;
-    scalar volume = 0, moment = 0;
+    scalar volume = 0, moment = 0, initialMoment = 0;
     forAll(cells.polygons(), c)
     {
         const labelList& poly = cells.polygons()[c];
         const label celli = cells.cells()[c];
         volume += mesh.V()[celli];
         moment += membraneCellVolumes::moment(poly, m);
+        initialMoment += membraneCellVolumes::moment(poly, m0);
 
         forAll(poly, i)
         {
@@ -93,7 +99,7 @@ Foam::membraneFluxMotion::membraneFluxMotion
         {
             visited.set(e);
             const label to = edges_[e].first() == from ? edges_[e].second() : edges_[e].first();
-            const scalar l = mag(m[to] - m[from]);
+            const scalar l = mag(m0[to] - m0[from]);
             chain.append(e);
             arc.append(length + 0.5*l);
             length += l;
@@ -132,7 +138,7 @@ Foam::membraneFluxMotion::membraneFluxMotion
     if (cells.polygons().size())
     {
         wedgeFactor_ = volume/moment;
-        momentScale_ = moment/cells.polygons().size();
+        momentScale_ = initialMoment/cells.polygons().size();
     }
 }
 
@@ -155,8 +161,8 @@ Foam::scalar Foam::membraneFluxMotion::apply
     // Rows: the outer surface's modes of swept volume minus flux, then the
     // cells' volumes. A face acts on (q, p) of the quadrilateral p0 q0 q p
     // it sweeps; a mode's row lists its faces one after the other.
-    const label nFaces = modeEdges_.size();
-    const label nRows = nFaces + (keepCells ? polygons.size() : 0);
+    const label nModeRows = modeEdges_.size();
+    const label nRows = nModeRows + (keepCells ? polygons.size() : 0);
     List<labelList> rowPoints(nRows);
     scalarField target(nRows, Zero);
     scalarField faceTarget(edges_.size());
@@ -175,10 +181,10 @@ Foam::scalar Foam::membraneFluxMotion::apply
             target[row] += modeWeights_[row][i]*faceTarget[es[i]];
         }
     }
-    for (label c = 0; nFaces + c < nRows; ++c)
+    for (label c = 0; nModeRows + c < nRows; ++c)
     {
-        rowPoints[nFaces + c] = polygons[c];
-        target[nFaces + c] = cells_.initialMoments()[c];
+        rowPoints[nModeRows + c] = polygons[c];
+        target[nModeRows + c] = cells_.initialMoments()[c];
     }
 
     List<vector2D> m(x.size()), m0(x0.size());
@@ -196,7 +202,7 @@ Foam::scalar Foam::membraneFluxMotion::apply
     List<vector2D> quad(4);
     List<List<vector2D>> gradient(nRows);
     scalarField residual(nRows);
-    // residuals and gradients at m; the largest face, block and cell errors
+    // residuals and gradients at m; the largest face, mode and cell errors
     auto linearise = [&](scalar& faceError, scalar& modeError, scalar& cellError)
     {
         faceError = 0;
@@ -207,7 +213,7 @@ Foam::scalar Foam::membraneFluxMotion::apply
             List<vector2D>& g = gradient[row];
             const labelList& pts = rowPoints[row];
             g.setSize(pts.size());
-            if (row < nFaces)
+            if (row < nModeRows)
             {
                 residual[row] = -target[row];
                 const scalarField& w = modeWeights_[row];
