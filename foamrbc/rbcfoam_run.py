@@ -66,6 +66,31 @@ def _sync_results(case: Path) -> None:
     sync_from_steps_csv(case)
 
 
+_TIME_DIR = re.compile(r"^[0-9][0-9.e+-]*$")
+_TIME_PRECISION = re.compile(r"^(timePrecision\s+)(\d+)(\s*;)", re.M)
+
+
+def match_time_precision(case: Path) -> int | None:
+    """Raise controlDict's ``timePrecision`` to the digits of the latest time directory's name.
+
+    rbcFoam's adjustable steps give times such as 1.1446953418672 that need more digits than the
+    template's 12; OpenFOAM raises its precision on a restart to find such a directory, but on
+    one of capillary-1's restarts (OpenFOAM v1912) it did not, and the run stopped on "cannot
+    find file .../1.14469534187/p". Returns the precision set, or None if none was needed."""
+    control = case / "system" / "controlDict"
+    times = [d.name for d in case.iterdir() if d.is_dir() and _TIME_DIR.match(d.name)]
+    if not times or not control.is_file():
+        return None
+    latest = max(times, key=float)
+    needed = next(p for p in range(1, 18) if f"{float(latest):.{p}g}" == latest or p == 17)
+    text = control.read_text()
+    m = _TIME_PRECISION.search(text)
+    if m is None or int(m.group(2)) >= needed:
+        return None
+    control.write_text(text[:m.start()] + f"{m.group(1)}{needed}{m.group(3)}" + text[m.end():])
+    return needed
+
+
 def run_rbcfoam(case: Path, scene: dict, sync_interval_s: float = 2.0) -> SolverOutcome:
     """Run rbcFoam to its end time (or until it stops), keeping results.h5 current."""
     from .foam import build, run_program
@@ -77,6 +102,7 @@ def run_rbcfoam(case: Path, scene: dict, sync_interval_s: float = 2.0) -> Solver
     n_cells = scene["cells"]["count"]
 
     resumed = last_step(case)  # a resumed or remeshed run starts where the last one stopped
+    match_time_precision(case)
     bar = tqdm(total=end_time, initial=resumed["time_s"] if resumed else 0.0, desc="rbcFoam", unit=" s(sim)", file=sys.stderr, dynamic_ncols=True,
                mininterval=1.0 if sys.stderr.isatty() else 30.0,
                bar_format="{l_bar}{bar}| t = {n:.4g}/{total:.4g} s [{elapsed}<{remaining}] {postfix}")
