@@ -22,11 +22,10 @@ Foam::membraneFluxMotion::membraneFluxMotion
     List<vector2D> m0(initialPoints.size());
     forAll(initialPoints, i) m0[i] = membraneMeshMotion::meridian(initialPoints[i]);
 
-    bitSet isRedCell(mesh.nCells());
-    isRedCell.set(cells.cells());
+    bitSet isOuter(mesh.nFaces());
     for (label k = 0; k < solid.nRedCells(); ++k)
     {
-        isRedCell.set(solid.cytosolCells(k));
+        isOuter.set(solid.outerFaces(k));
     }
 
     DynamicList<Pair<label>> edges;
@@ -47,13 +46,10 @@ Foam::membraneFluxMotion::membraneFluxMotion
             for (const label facei : mesh.cells()[celli])
             {
                 // the edge's side face (the wedge faces through p and q are
-                // boundary faces), where the membrane meets the plasma
+                // boundary faces), if the membrane meets the plasma there
                 const face& f = mesh.faces()[facei];
                 if (!mesh.isInternalFace(facei) || !f.found(p) || !f.found(q)) continue;
-                const label other =
-                    mesh.faceOwner()[facei] == celli
-                  ? mesh.faceNeighbour()[facei] : mesh.faceOwner()[facei];
-                if (isRedCell.test(other)) break;
+                if (!isOuter.test(facei)) break;
 
                 const vector& Cf = mesh.faceCentres()[facei];
                 const vector& Sf = mesh.faceAreas()[facei];
