@@ -29,9 +29,22 @@ _TIME_LINE = re.compile(r"^Time = ([0-9.eE+-]+)")
 
 @dataclass(frozen=True)
 class SolverOutcome:
-    state: str  # finished | remesh | diverged | killed; stopped: a remesh asked for with quality.remesh off
+    state: str  # finished | remesh | diverged | killed | crashed; stopped: a remesh asked for with quality.remesh off
     time_s: float
     reason: str
+
+
+# OpenFOAM's signal handlers print their name in the stack trace of a crash
+_CRASHES = {"Foam::sigFpe::sigHandler": "a floating-point exception (FOAM_SIGFPE: a NaN or a division by zero)",
+            "Foam::sigSegv::sigHandler": "a segmentation fault"}
+
+
+def outcome_without_status(log_text: str, log: str) -> SolverOutcome:
+    """What to say of an rbcFoam that wrote no status: a crash its log names, or a kill."""
+    for handler, what in _CRASHES.items():
+        if handler in log_text:
+            return SolverOutcome("crashed", float("nan"), f"rbcFoam crashed on {what}; the stack trace is in {log}")
+    return SolverOutcome("killed", float("nan"), "rbcFoam ended without a status (killed?)")
 
 
 def read_status(case: Path) -> SolverOutcome | None:
@@ -146,7 +159,7 @@ def run_rbcfoam(case: Path, scene: dict, sync_interval_s: float = 2.0) -> Solver
         message = foam_fatal_message(log_text)
         if message:
             raise OpenFOAMError("rbcFoam", message, str(case / _current_log(case)))
-        outcome = SolverOutcome("killed", float("nan"), "rbcFoam ended without a status (killed?)")
+        outcome = outcome_without_status(log_text, str(case / _current_log(case)))
     print(f"{case}: rbcFoam {outcome.state} at t = {outcome.time_s:.6g} s after "
           f"{time.time() - started:.0f} s: {outcome.reason}")
     return outcome
