@@ -79,7 +79,6 @@ def _sync_results(case: Path) -> None:
     sync_from_steps_csv(case)
 
 
-_TIME_DIR = re.compile(r"^[0-9][0-9.e+-]*$")
 _TIME_PRECISION = re.compile(r"^(timePrecision\s+)(\d+)(\s*;)", re.M)
 
 
@@ -90,11 +89,13 @@ def match_time_precision(case: Path) -> int | None:
     template's 12; OpenFOAM raises its precision on a restart to find such a directory, but on
     one of capillary-1's restarts (OpenFOAM v1912) it did not, and the run stopped on "cannot
     find file .../1.14469534187/p". Returns the precision set, or None if none was needed."""
+    from .post.case_mesh import time_dirs
+
     control = case / "system" / "controlDict"
-    times = [d.name for d in case.iterdir() if d.is_dir() and _TIME_DIR.match(d.name)]
+    times = time_dirs(case)
     if not times or not control.is_file():
         return None
-    latest = max(times, key=float)
+    latest = times[-1][1].name
     needed = next(p for p in range(1, 18) if f"{float(latest):.{p}g}" == latest or p == 17)
     text = control.read_text()
     m = _TIME_PRECISION.search(text)
