@@ -27,8 +27,8 @@ from pathlib import Path
 from foamrbc.case import make_case
 from foamrbc.cli import main as cli
 from foamrbc.foam import build
-from foamrbc.post.steps_csv import solver_wall_time
-from foamrbc.remesh import remesh_count
+from foamrbc.case.steps import solver_wall_time
+from foamrbc.run.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
 
 UM = 1e-6

@@ -25,12 +25,12 @@ from pathlib import Path
 
 import numpy as np
 
-from foamrbc import layout
+from foamrbc.scene import layout
 from foamrbc.case import make_case
 from foamrbc.cli import main as cli
 from foamrbc.post.derived import mean_plasma_velocity, poiseuille_resistance, window_ends
-from foamrbc.post.steps_csv import solver_wall_time
-from foamrbc.remesh import remesh_count
+from foamrbc.case.steps import solver_wall_time
+from foamrbc.run.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
 
 UM = 1e-6

@@ -18,10 +18,10 @@ import tempfile
 import time
 from pathlib import Path
 
-from foamrbc import layout
+from foamrbc.scene import layout
 from foamrbc.case import make_case
 from foamrbc.cli import main as foamrbc
-from foamrbc.remesh import remesh_count
+from foamrbc.run.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
 
 

@@ -23,12 +23,13 @@ pulmonary capillary"). Invalid scenes exit with code 2 and name the key.
 
 
 def _cmd_scenes(args) -> int:
-    from .scene import CASES_DIR, builtin_scenes
+    from .resources import scenes_dir
+    from .scene import builtin_scenes
 
     import yaml
 
     for name in builtin_scenes():
-        raw = yaml.safe_load((CASES_DIR / f"{name}.yaml").read_text()) or {}
+        raw = yaml.safe_load((scenes_dir() / f"{name}.yaml").read_text()) or {}
         print(f"{name:20s} {raw.get('description', '').strip().splitlines()[0] if raw.get('description') else ''}")
     return 0
 

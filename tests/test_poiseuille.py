@@ -15,7 +15,7 @@ import shutil
 import numpy as np
 import pytest
 
-from foamrbc import layout
+from foamrbc.scene import layout
 from foamrbc.case import make_case
 from foamrbc.foam import run_program
 from foamrbc.foam.fields import read_internal_field

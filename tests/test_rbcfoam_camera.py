@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from foamrbc import layout
+from foamrbc.scene import layout
 from foamrbc.case import make_case
 from foamrbc.cli import main as cli
 from foamrbc.foam import build, run_program

@@ -18,7 +18,7 @@ import re
 import numpy as np
 import pytest
 
-from foamrbc import layout
+from foamrbc.scene import layout
 from foamrbc.case import make_case
 from foamrbc.errors import SceneError
 from foamrbc.scene import load_scene, resolve

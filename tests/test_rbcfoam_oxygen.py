@@ -28,7 +28,7 @@ from foamrbc.chemistry.scipy_model import MassActionModel, integrate
 from foamrbc.foam.fields import read_internal_field
 from foamrbc.mesh.measure import cell_volumes, faces_between, read_points, read_polymesh
 from foamrbc.scene import load_scene, resolve
-from foamrbc.species_case import mechanism_for
+from foamrbc.case.species import mechanism_for
 from foamrbc.verification.oxygen import (
     LayeredSphere,
     make_diffusion_sphere_case,

@@ -133,8 +133,8 @@ def test_a_run_that_cannot_converge_is_remeshed_once_per_time(tmp_path):
     # at every step size down to minDeltaT on a 66 deg cytosol; remeshed there, the run went on.
     # The run loop does that once per time, only for adaptive steps cut to the minimum after at
     # least one step, and never with remeshing off
-    from foamrbc.rbcfoam_run import SolverOutcome
-    from foamrbc.run import _retry_on_a_fresh_mesh
+    from foamrbc.run.solver import SolverOutcome
+    from foamrbc.run.loop import _retry_on_a_fresh_mesh
 
     case = tmp_path / "case"
     for t in ("0", "0.25"):

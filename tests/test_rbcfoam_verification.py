@@ -19,9 +19,9 @@ from foamrbc.cli import main as cli
 from foamrbc.foam import build, run_program
 from foamrbc.foam.build import built_env
 from foamrbc.foam.fields import read_internal_field
-from foamrbc.layout import UM, flow_rate
+from foamrbc.scene.layout import UM, flow_rate
 from foamrbc.post import load
-from foamrbc.remesh import remesh_count
+from foamrbc.run.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
 from foamrbc.verification.relaxation import write_stretched_cell
 from foamrbc.verification.sphere import measure_at_rest, write_prestressed_sphere

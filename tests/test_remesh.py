@@ -16,7 +16,7 @@ import pytest
 from foamrbc.case import make_case
 from foamrbc.foam.fields import read_internal_field, write_vector_list
 from foamrbc.mesh.measure import cell_volumes, faces_between, read_points, read_polymesh, zone_points
-from foamrbc.remesh import remesh, remesh_count
+from foamrbc.run.remesh import remesh, remesh_count
 from foamrbc.scene import load_scene
 
 pytestmark = [pytest.mark.openfoam,
@@ -83,7 +83,7 @@ def test_a_camera_remesh_refits_the_window_to_where_the_cells_are(tmp_path):
     # A train's cells drift relative to the window's centre in a varying radius; a remesh makes
     # the window the cells' extent plus the scene's margins again (layout.window_around). Here the
     # smoke cell is carried 2 um downstream inside an unchanged window: the new window follows it.
-    from foamrbc import layout
+    from foamrbc.scene import layout
     from foamrbc.scene import resolve
 
     raw = load_scene("smoke")

@@ -16,16 +16,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from foamrbc import remesh as remesh_module
+from foamrbc.run import remesh as remesh_module
 from foamrbc.case import make_case
 from foamrbc.cli import main
 from foamrbc.foam import build, run_program
 from foamrbc.foam.build import built_env
 from foamrbc.foam.fields import read_internal_field
 from foamrbc.mesh.measure import cell_volumes, read_points, read_polymesh
-from foamrbc.remesh import remesh
+from foamrbc.run.remesh import remesh
 from foamrbc.scene import load_scene, resolve
-from foamrbc.species_case import mechanism_for
+from foamrbc.case.species import mechanism_for
 
 pytestmark = [pytest.mark.openfoam, pytest.mark.build,
               pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]

@@ -141,7 +141,7 @@ def test_mean_plasma_velocity_and_poiseuille_resistance_of_a_straight_capillary(
     r = scene["capillary"]["radius_um"] * 1e-6
     np.testing.assert_allclose(d.mean_plasma_velocity_m_s[:, 0], res.steps["flow_rate_m3_s"] / (np.pi * r**2),
                                rtol=1e-12)
-    from foamrbc import layout
+    from foamrbc.scene import layout
 
     win = layout.window(scene)
     mu = scene["fluid"]["plasma_viscosity_Pa_s"]
@@ -153,7 +153,7 @@ def test_mean_plasma_velocity_and_poiseuille_resistance_of_a_straight_capillary(
 def test_camera_window_ends_follow_the_recorded_shift_and_length():
     # a remesh refits the camera window to the cells: the Poiseuille resistance of "the same
     # window" must use the recorded length, and the scene's where an older line has none (nan)
-    from foamrbc import layout
+    from foamrbc.scene import layout
     from foamrbc.post.derived import poiseuille_resistance, window_ends
 
     scene = load_scene("smoke")
@@ -332,7 +332,7 @@ def test_so2_and_po2_from_the_species_are_rbcfoams(species_run):
 
 
 def read_steps_csv_columns(case: Path) -> dict[str, np.ndarray]:
-    from foamrbc.post.steps_csv import read_steps_csv, steps_csv_path
+    from foamrbc.case.steps import read_steps_csv, steps_csv_path
 
     header, rows = read_steps_csv(steps_csv_path(case))
     return dict(zip(header, np.array(rows).T))

@@ -25,7 +25,7 @@ from foamrbc.post.case_mesh import mesh_at
 from foamrbc.post.membrane_profile import outer_membrane_profile
 from foamrbc.post.results import ResultsWriter, _transaction, results_path, sync_from_steps_csv
 from foamrbc.post.schema import split_column, units_of
-from foamrbc.post.steps_csv import read_steps_csv, steps_csv_path
+from foamrbc.case.steps import read_steps_csv, steps_csv_path
 from foamrbc.scene import load_scene
 
 HEADER = ("time_s,dt_s,p_inlet_Pa,p_outlet_Pa,flow_rate_m3_s,resistance_Pa_s_m3,max_non_orthogonality_deg,"

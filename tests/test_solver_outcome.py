@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from foamrbc.rbcfoam_run import outcome_without_status
+from foamrbc.run.solver import outcome_without_status
 
 # the end of the four-mode capillary-1 run's log.rbcFoam.9 (OpenFOAM v1912, FOAM_SIGFPE on)
 CRASH = """Time = 1.10942093914  deltaT = 2.20941742081448e-07

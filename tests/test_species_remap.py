@@ -13,7 +13,7 @@ from foamrbc.mesh.measure import cell_volumes, read_polymesh
 from foamrbc.mesh.meridian import mesh_meridian
 from foamrbc.mesh.overlap import _triangles, first_moment, meridian_polygons, triangle_overlap_moments
 from foamrbc.mesh.polymesh import write_wedge_polymesh
-from foamrbc.species_remap import remap_species
+from foamrbc.run.species_remap import remap_species
 
 UM = 1e-6
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from foamrbc.rbcfoam_run import match_time_precision
+from foamrbc.run.solver import match_time_precision
 
 CONTROL = "application rbcFoam;\ntimeFormat general;\ntimePrecision   12;\nwriteFormat ascii;\n"
 

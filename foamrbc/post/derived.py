@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import layout
+from ..scene import layout
 from .reader import Results
 
 #: points per metre of window when integrating 8 μ / (π R⁴): 0.1 µm spacing, far

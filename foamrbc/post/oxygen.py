@@ -23,7 +23,7 @@ import numpy as np
 from ..chemistry.mechanism import Mechanism
 from ..foam.fields import read_internal_field
 from ..mesh.measure import PolyMesh
-from ..species_case import mechanism_for
+from ..case.species import mechanism_for
 from .case_mesh import front_faces, meridian_coordinates
 from .reader import Results
 

@@ -31,7 +31,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__, layout
+from .. import __version__
+from ..scene import layout
 from ..errors import FoamrbcError
 from ..chemistry.units import MMHG_PA
 from ..foam.fields import read_internal_field
@@ -43,7 +44,7 @@ from .membrane_profile import outer_membrane_profiles
 from .reader import ProfileSet, Results, load
 from .results import results_path, sync_from_steps_csv
 from .schema import RESULTS_FILE
-from .steps_csv import steps_csv_path
+from ..case.steps import steps_csv_path
 
 #: renders per case when no positions are asked for
 DEFAULT_RENDER_TIMES = 3

@@ -47,7 +47,7 @@ from ..errors import FoamrbcError
 from . import schema
 from .case_mesh import mesh_at, time_dirs
 from .membrane_profile import outer_membrane_profiles
-from .steps_csv import read_step_dicts, steps_csv_path
+from ..case.steps import read_step_dicts, steps_csv_path
 
 #: relative tolerance when matching times written with 12 significant digits
 TIME_RTOL = 1e-9

@@ -157,7 +157,7 @@ def make_diffusion_sphere_case(case, *, layers: int = 4, angular_cells: int = 16
     from foamrbc.chemistry.units import MMHG_PA
     from foamrbc.mesh.polymesh import write_wedge_polymesh
     from foamrbc.scene import resolve
-    from foamrbc.species_case import write_species_files
+    from foamrbc.case.species import write_species_files
 
     from .shell import _set_entry, make_shell_case, shell_mesh
 

@@ -38,14 +38,14 @@ from pathlib import Path
 import numpy as np
 from scipy.spatial import cKDTree
 
-from . import layout
-from .case import is_camera, write_templates
-from .errors import FoamrbcError
-from .foam.fields import read_internal_field, write_vector_list
-from .mesh.measure import PolyMesh, faces_between, read_points, read_polymesh, zone_points
-from .mesh.meridian import MembraneContours, mesh_meridian
-from .mesh.polymesh import write_wedge_polymesh
-from .species_case import mechanism_for
+from ..scene import layout
+from ..case import is_camera, write_templates
+from ..errors import FoamrbcError
+from ..foam.fields import read_internal_field, write_vector_list
+from ..mesh.measure import PolyMesh, faces_between, read_points, read_polymesh, zone_points
+from ..mesh.meridian import MembraneContours, mesh_meridian
+from ..mesh.polymesh import write_wedge_polymesh
+from ..case.species import mechanism_for
 from .species_remap import DISSOLVED_O2, SpeciesRemap, remap_species, species_fields
 
 REMESH_LOG = Path("postProcessing") / "rbcFoam" / "remeshes.csv"

@@ -19,7 +19,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from .errors import FoamrbcError, OpenFOAMError
+from ..errors import FoamrbcError, OpenFOAMError
 
 STEPS_CSV = Path("postProcessing") / "rbcFoam" / "steps.csv"
 STATUS = Path("postProcessing") / "rbcFoam" / "status"
@@ -74,7 +74,7 @@ def last_step(case: Path) -> dict[str, float] | None:
 
 
 def _sync_results(case: Path) -> None:
-    from .post.results import sync_from_steps_csv
+    from ..post.results import sync_from_steps_csv
 
     sync_from_steps_csv(case)
 
@@ -89,7 +89,7 @@ def match_time_precision(case: Path) -> int | None:
     template's 12; OpenFOAM raises its precision on a restart to find such a directory, but on
     one of capillary-1's restarts (OpenFOAM v1912) it did not, and the run stopped on "cannot
     find file .../1.14469534187/p". Returns the precision set, or None if none was needed."""
-    from .post.case_mesh import time_dirs
+    from ..post.case_mesh import time_dirs
 
     control = case / "system" / "controlDict"
     times = time_dirs(case)
@@ -107,8 +107,8 @@ def match_time_precision(case: Path) -> int | None:
 
 def run_rbcfoam(case: Path, scene: dict, sync_interval_s: float = 2.0) -> SolverOutcome:
     """Run rbcFoam to its end time (or until it stops), keeping results.h5 current."""
-    from .foam import build, run_program
-    from .foam.build import built_env
+    from ..foam import build, run_program
+    from ..foam.build import built_env
 
     build(progress=lambda msg: print(f"[build] {msg}"))
     (case / STATUS).unlink(missing_ok=True)
@@ -155,7 +155,7 @@ def run_rbcfoam(case: Path, scene: dict, sync_interval_s: float = 2.0) -> Solver
     outcome = read_status(case)
     if outcome is None:
         log_text = (case / _current_log(case)).read_text(errors="replace")
-        from .foam import foam_fatal_message
+        from ..foam import foam_fatal_message
 
         message = foam_fatal_message(log_text)
         if message:

@@ -26,10 +26,10 @@ from dataclasses import dataclass, replace
 import numpy as np
 from scipy.spatial import cKDTree
 
-from .errors import FoamrbcError
-from .mesh.measure import PolyMesh, cell_volumes
-from .mesh.overlap import first_moment, meridian_polygons, shared_moments
-from .species_case import mechanism_for
+from ..errors import FoamrbcError
+from ..mesh.measure import PolyMesh, cell_volumes
+from ..mesh.overlap import first_moment, meridian_polygons, shared_moments
+from ..case.species import mechanism_for
 
 #: rbcFoam's dissolved O2 field [mol/m3] (redCellSpecies); the hemoglobin fields are named after
 #: the mechanism's species

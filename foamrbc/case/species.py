@@ -13,10 +13,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .chemistry.foam_export import write_foam_dictionary
-from .chemistry.mechanism import DEFAULT_MECHANISM_PATH, load_mechanism
-from .chemistry.units import MMHG_PA
-from .errors import SceneError
+from ..chemistry.foam_export import write_foam_dictionary
+from ..chemistry.mechanism import DEFAULT_MECHANISM_PATH, load_mechanism
+from ..chemistry.units import MMHG_PA
+from ..errors import SceneError
 
 UM = 1e-6
 

@@ -17,11 +17,13 @@ from pathlib import Path
 
 import numpy as np
 
-from . import layout
-from .errors import FoamrbcError
-from .scene import dump_scene
+from ..scene import layout
+from ..errors import FoamrbcError
+from ..resources import templates_dir
+from ..scene import dump_scene
 
-TEMPLATES_DIR = Path(__file__).resolve().parent.parent / "templates"
+#: the folders of templates/ that make up a case (the package's own files are not templates)
+CASE_FOLDERS = ("0", "constant", "system")
 _PLACEHOLDER = re.compile(r"\{\{\s*(\w+)\s*\}\}")
 
 
@@ -57,7 +59,7 @@ def poiseuille_face_velocity(r_inner: np.ndarray, r_outer: np.ndarray, radius: f
 
 
 def _outlet_velocity_entry(polymesh_dir: Path, radius: float, flow_rate: float) -> str:
-    from .mesh.measure import read_polymesh
+    from ..mesh.measure import read_polymesh
 
     mesh = read_polymesh(polymesh_dir)
     patch = mesh.patches["outlet"]
@@ -176,10 +178,11 @@ def _velocity_scale(scene: dict) -> float:
 def write_templates(scene: dict, case_dir: Path, subdir: str | None = None) -> dict:
     """Render the case templates (or only those under ``subdir``, e.g. "0") for the case's mesh."""
     values = _template_values(scene, case_dir / "constant" / "polyMesh")
-    root = TEMPLATES_DIR / subdir if subdir else TEMPLATES_DIR
+    templates = templates_dir()
+    root = templates / subdir if subdir else templates
     for template in sorted(root.rglob("*")):
-        if template.is_file():
-            target = case_dir / template.relative_to(TEMPLATES_DIR)
+        if template.is_file() and template.relative_to(templates).parts[0] in CASE_FOLDERS:
+            target = case_dir / template.relative_to(templates)
             target.parent.mkdir(parents=True, exist_ok=True)
             target.write_text(render(template.read_text(), values))
     return values
@@ -197,7 +200,7 @@ def make_case(scene: dict, case_dir: Path | str, *, force: bool = False, progres
     summary: dict = {"scene": scene["scene"], "case": str(case_dir)}
     species_text = None
     if scene["physics"]["species"]:
-        from .species_case import mechanism_for, species_properties
+        from .species import mechanism_for, species_properties
 
         # refuse an inconsistent oxygen section before meshing
         species_text = species_properties(scene, mechanism_for(scene).beta_molm3_per_Pa)
@@ -207,8 +210,8 @@ def make_case(scene: dict, case_dir: Path | str, *, force: bool = False, progres
         (case_dir / "case-summary.json").write_text(json.dumps(summary, indent=2))
         return summary
 
-    from .mesh.meridian import mesh_meridian
-    from .mesh.polymesh import write_wedge_polymesh
+    from ..mesh.meridian import mesh_meridian
+    from ..mesh.polymesh import write_wedge_polymesh
 
     mesh_cfg = scene["mesh"]
     win = layout.window(scene)
@@ -230,7 +233,7 @@ def make_case(scene: dict, case_dir: Path | str, *, force: bool = False, progres
     if is_camera(scene):
         (case_dir / "constant" / "cameraProperties").write_text(camera_properties(scene))
     if species_text is not None:
-        from .species_case import write_species_files
+        from .species import write_species_files
 
         summary["species_files"] = [str(p.relative_to(case_dir)) for p in write_species_files(scene, case_dir)]
     summary.update(

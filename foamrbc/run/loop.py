@@ -24,10 +24,10 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from . import layout
-from .case import application, needs_mesh
-from .errors import FoamrbcError, MissingPhysicsError
-from .scene import load_scene
+from ..scene import layout
+from ..case import application, needs_mesh
+from ..errors import FoamrbcError, MissingPhysicsError
+from ..scene import load_scene
 
 FINISHED = "finished"
 
@@ -94,7 +94,7 @@ def plasma_resistance(case: Path, scene: dict) -> dict:
 
 
 def _run_simple_foam(case: Path, scene: dict) -> None:
-    from .foam import run_program
+    from ..foam import run_program
 
     bar = tqdm(desc="simpleFoam (steady Stokes)", unit=" it", file=sys.stderr, dynamic_ncols=True,
                mininterval=1.0 if sys.stderr.isatty() else 30.0)
@@ -117,8 +117,8 @@ def _run_simple_foam(case: Path, scene: dict) -> None:
 
 def _complete(time_dir: Path, fields: list[str], n_cells: int, n_points: int) -> bool:
     """Whether a written time can be restarted from: its fields (and moved points) read in full."""
-    from .foam.fields import read_internal_field
-    from .mesh.measure import read_points
+    from ..foam.fields import read_internal_field
+    from ..mesh.measure import read_points
 
     try:
         for name in fields:
@@ -205,9 +205,9 @@ def _retry_on_a_fresh_mesh(case: Path, scene: dict, outcome, last_remesh: float 
 
 
 def _run_cells(case: Path, scene: dict, marker: Path) -> None:
-    from .rbcfoam_run import SolverOutcome, run_rbcfoam
+    from .solver import SolverOutcome, run_rbcfoam
 
-    from .post.results import ResultsWriter
+    from ..post.results import ResultsWriter
     from .remesh import remesh
 
     started = time.perf_counter()
@@ -283,7 +283,7 @@ def run_case(case: Path, restart: bool = False) -> None:
     if not needs_mesh(scene):
         if "kinetics" not in scene:
             raise FoamrbcError("scene has no flow, no species and no kinetics section: nothing to run")
-        from .chemistry.kinetics_scene import run_kinetics_case
+        from ..chemistry.kinetics_scene import run_kinetics_case
 
         summary = run_kinetics_case(case, scene["kinetics"])
         marker.write_text("kinetics\n")

@@ -13,12 +13,12 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import SceneError
-from .geometry.capillary import BottleneckProfile, ConstantProfile, TabulatedProfile
-from .geometry.cells import RBCShape, rbc_shape
+from ..errors import SceneError
+from ..geometry.capillary import BottleneckProfile, ConstantProfile, TabulatedProfile
+from ..geometry.cells import RBCShape, rbc_shape
 
 UM = 1e-6
-GEOMETRY_DATA = Path(__file__).resolve().parent / "geometry" / "data"
+GEOMETRY_DATA = Path(__file__).resolve().parent.parent / "geometry" / "data"
 #: smallest plasma cell across the cell-wall gap [m]: with `gap_cells` of them the
 #: narrowest initial gap must be at least gap_cells x this (a mesh-resolution limit, [C])
 MIN_GAP_CELL = 0.1 * UM

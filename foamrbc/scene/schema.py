@@ -3,7 +3,7 @@
 A scene is a small YAML file in sections (``capillary``, ``cells``,
 ``membrane``, ``fluid``, ``flow``, ``mesh``, ``time``, ``quality``,
 ``oxygen``, ``kinetics``). Every key has a default taken from the seed paper
-or from ``shared/reference/parameters.md`` (source next to the value below);
+or from the sources listed in ``docs/reference/parameters.md`` (source next to the value below);
 lengths are in micrometres in the file (``*_um``) because that is how the
 paper speaks, and SI everywhere else in the code.
 
@@ -25,10 +25,10 @@ from typing import Any, Callable
 
 import yaml
 
-from .errors import SceneError
+from ..errors import SceneError
+from ..resources import scenes_dir
 
 UM = 1e-6
-CASES_DIR = Path(__file__).resolve().parent.parent / "cases"
 
 
 @dataclass(frozen=True)
@@ -156,7 +156,7 @@ DELEGATED = ("kinetics",)
 
 
 def builtin_scenes() -> list[str]:
-    return sorted(p.stem for p in CASES_DIR.glob("*.yaml"))
+    return sorted(p.stem for p in scenes_dir().glob("*.yaml"))
 
 
 def _type_name(kind) -> str:
@@ -217,7 +217,7 @@ def resolve(raw: dict, base_dir: Path | None = None) -> dict:
             scene[section][key] = _check_key(path, SCHEMA[section][key], value)
     scene["_base_dir"] = str(base_dir) if base_dir else None
     if "kinetics" in scene:
-        from .chemistry.kinetics_scene import validate_kinetics_settings
+        from ..chemistry.kinetics_scene import validate_kinetics_settings
 
         scene["kinetics"] = validate_kinetics_settings(scene["kinetics"])
     physics = scene["physics"]
@@ -236,7 +236,7 @@ def load_scene(name_or_path: str | Path) -> dict:
     """A resolved scene from a built-in name (``cases/NAME.yaml``) or a YAML file."""
     path = Path(name_or_path)
     if not path.is_file():
-        builtin = CASES_DIR / f"{name_or_path}.yaml"
+        builtin = scenes_dir() / f"{name_or_path}.yaml"
         if not builtin.is_file():
             raise SceneError("<scene>", str(name_or_path),
                              "a YAML file or a built-in scene: " + ", ".join(builtin_scenes()))

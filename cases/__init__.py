@@ -1,0 +1,1 @@
+"""foamrbc's built-in scenes (installed as the package data ``foamrbc.scenes``)."""

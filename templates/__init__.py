@@ -1,0 +1,1 @@
+"""The OpenFOAM case templates make-case renders (installed as ``foamrbc.templates``)."""
