@@ -34,7 +34,7 @@ def polygon_revolution(x, r):
 # -- cells ----------------------------------------------------------------------
 
 # The reference values are quoted to 3–4 significant digits in
-# parameters.md, so we hold the quadrature to ±0.05 in the last digit quoted.
+# docs/reference/parameters.md, so we hold the quadrature to ±0.05 in the last digit quoted.
 @pytest.mark.parametrize(
     "name, volume_um3, area_um2",
     [("seed", 83.3, 118.1), ("evans-fung", 94.1, 134.1)],
@@ -70,7 +70,7 @@ def test_sphere_special_case_is_exact():
 
 def test_thicknesses_and_rest_aspect_ratio():
     seed = rbc_shape("seed")
-    # parameters.md: 1.4 µm at the centre, 2.4 µm at the thickest (to 1 nm)
+    # docs/reference/parameters.md: 1.4 µm at the centre, 2.4 µm at the thickest (to 1 nm)
     assert seed.thickness_centre() == pytest.approx(1.4 * UM, abs=1e-9)
     assert seed.thickness_max() == pytest.approx(2.4 * UM, abs=1e-9)
     assert seed.rest_aspect_ratio() == pytest.approx(2.4 / 7.34, abs=1e-3)  # seed's "≈ 0.33"

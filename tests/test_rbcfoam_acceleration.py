@@ -4,7 +4,7 @@ The acceleration (`andersonDepth` in RBC, 5 in the template) changes how the out
 a step's solution, not the solution: with fixed steps the accelerated and the plain iterations must
 give the same series to within the convergence tolerance, in fewer iterations. A step that takes the
 mesh across the quality limits is retried once with half the step before the run stops to remesh
-(docs/rbcFoam.md, "How it stops").
+(docs/method/outer-iterations.md, "Step control").
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """rbcFoam in the camera frame: against the standard ALE, on a varying radius, across a restart.
 
-The camera (docs/rbcFoam.md, "The camera frame"): m_c is the mean axial coordinate of the membrane
+The camera (docs/method/camera-frame.md): m_c is the mean axial coordinate of the membrane
 points, the mesh is the reference mesh translated by m_c - m_c(reference) plus a smoothed bearing,
 the wall points lie on the tabulated R(x) of constant/cameraProperties, the outlet carries
 Poiseuille flow for Q in its current radius. Each test is a short run on a coarse mesh with fixed

@@ -7,7 +7,7 @@ camera velocity of the last full step. These tests check that claim (positions, 
 balance on the translated mesh), the switching (a full step every ``freezeRefreshSteps``; never
 frozen while the window overlaps a change of the wall), and the scene check. How close frozen
 steps stay to solving the flow is measured on the oxygen scenes, where the flow is steady
-(docs/rbcFoam.md "Frozen flow"); on smoke's start-up it is not steady, so the tests force the
+(docs/method/frozen-flow.md); on smoke's start-up it is not steady, so the tests force the
 freezing with a huge ``freezeRigidTolerance``.
 """
 

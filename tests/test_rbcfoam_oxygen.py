@@ -1,6 +1,6 @@
 """rbcFoam species (issue 6, lab frame): O2 and hemoglobin against exact and independent answers.
 
-Numbers measured when these were written (small meshes; see docs/rbcFoam.md "Oxygen"):
+Numbers measured when these were written (small meshes; see docs/validation/oxygen.md):
 
 - diffusion into a resting layered sphere (cytosol 0.3-1.0 um, membrane to 1.2 um with D/10,
   plasma to 3 um, Robin far sphere), cytosol-mean (a - a_inf)/(a0 - a_inf) against the series over
@@ -137,7 +137,7 @@ def test_smoke_with_species_runs_and_balances_o2(tmp_path):
     assert (s["o2_membrane_flux_mol_s_0"] > 0).all()
     assert np.all(np.diff(s["so2_0"]) > 0)
     assert abs(s["centroid_x_m_0"][-1] - s["centroid_x_m_0"][0]) > 0
-    # starting state: PO2 40 mmHg, Hb at equilibrium with it (SO2 ~ 0.75, parameters.md)
+    # starting state: PO2 40 mmHg, Hb at equilibrium with it (SO2 ~ 0.75, docs/reference/parameters.md)
     assert 0.74 < s["so2_0"][0] < 0.76
     assert abs(s["po2_Pa_0"][0] / 133.322387415 - 40) < 0.5
 

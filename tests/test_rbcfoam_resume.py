@@ -77,7 +77,7 @@ def test_killed_run_resumes_to_the_same_series(tmp_path):
     # L/D 5e-6 and 2e-6, cell velocity 2e-5, outlet pressure 1.7e-4 relative (before the mesh
     # motion was solved to convergence: L/D 3.6e-5). Tightening the outer tolerances 100 times
     # does not shrink them, so they are not the iteration tolerance: some solver state is not
-    # reproduced on restart (noted in docs/rbcFoam.md). The bounds are those measurements x ~3.
+    # reproduced on restart (noted in docs/validation/verification.md). The bounds are those measurements x ~3.
     bounds = {"centroid_x_m_0": 2e-5, "aspect_ratio_0": 1e-5, "velocity_x_m_s_0": 1e-4, "p_outlet_Pa": 5e-4}
     for key, bound in bounds.items():
         assert [float(r[key]) for r in b] == pytest.approx([float(r[key]) for r in a], rel=bound), key

@@ -1,7 +1,7 @@
 """Verification of rbcFoam against exact answers: balanced forces, relaxation, the parachute.
 
 Each case is small (seconds to a few minutes on 2 cores); the convergence studies behind the
-chosen meshes are in benchmarks/ and docs/rbcFoam.md.
+chosen meshes are in benchmarks/ and docs/validation/verification.md.
 """
 
 from __future__ import annotations
@@ -38,7 +38,7 @@ def solver():
 def test_prestressed_sphere_at_rest_balances_pressure_and_elastic_force(tmp_path):
     # 2 µm sphere, membrane stretched 5 % against its reference, quiescent plasma, one step.
     # Six layers across the 200 nm membrane: with three the jump is still within 0.7 % but the
-    # spurious velocity is 4e-3 T/mu; the layer convergence (docs/rbcFoam.md) goes 0.41 % -> 0.05 %
+    # spurious velocity is 4e-3 T/mu; the layer convergence (docs/validation/verification.md) goes 0.41 % -> 0.05 %
     sphere = write_prestressed_sphere(tmp_path / "sphere", membrane_layers=6)
     run_program("rbcFoam", sphere.case, env=built_env())
     rest = measure_at_rest(sphere)
@@ -55,7 +55,7 @@ def test_stretched_cell_relaxes_to_its_reference_shape_keeping_its_volume(tmp_pa
     # the seed cell stretched 20 % axially (L/D 0.430 against the resting 0.327) in a closed 6 um
     # tube of quiescent plasma, volume *not* restored (conserveVolume no). Measured relaxation: the
     # L/D excess decays with a time constant of ~10-15 ms (membrane and cytosol viscosity 8 mPa s
-    # over G0 h = 11.3 uN/m); at 50 ms it is ~0.6 % (docs/rbcFoam.md)
+    # over G0 h = 11.3 uN/m); at 50 ms it is ~0.6 % (docs/validation/verification.md)
     cell = write_stretched_cell(tmp_path / "relax", stretch=1.2, dt=2e-4, end=0.05)
     _set_control(cell.case, "maxDeltaT", 5e-3)
     run_program("rbcFoam", cell.case, env=built_env())

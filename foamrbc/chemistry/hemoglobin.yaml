@@ -10,7 +10,7 @@
 # heme); saturation SO2 = 1/4 sum(i h_i) / sum(h_i) over both states.
 #
 # Values are given in the units the literature uses; the loader converts to
-# SI (mol/m3, m3/(mol s), 1/s, Pa).  Tags as in docs parameters.md:
+# SI (mol/m3, m3/(mol s), 1/s, Pa).  Tags as in docs/reference/parameters.md:
 # [S] seed paper, [L] literature, [D] derived here, [C] our choice.
 
 name: hemoglobin-MWC-two-state

@@ -17,7 +17,7 @@ import foamrbc
 
 from .mechanism import Mechanism
 
-#: Red-cell transit time of a pulmonary capillary at rest, s ([L], parameters.md).
+#: Red-cell transit time of a pulmonary capillary at rest, s ([L], docs/reference/parameters.md).
 CAPILLARY_TRANSIT_S = 0.75
 
 

@@ -6,7 +6,7 @@
 * :func:`~foamrbc.post.derived.derive` computes the quantities the report plots;
 * :func:`~foamrbc.post.report.write_report` builds ``report/index.html``.
 
-The file layout is documented in ``docs/results.md``.
+The file layout is documented in ``docs/reference/results-h5.md``.
 """
 
 from .reader import ProfileSet, Results, load

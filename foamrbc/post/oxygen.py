@@ -1,6 +1,6 @@
 """Oxygen in a species run, from the fields rbcFoam wrote: SO₂, PO₂ and the O₂ flux in the plasma.
 
-The definitions are rbcFoam's (``redCellSpecies::updateObservables``, docs/rbcFoam.md
+The definitions are rbcFoam's (``redCellSpecies::updateObservables``, docs/method/oxygen.md
 "Species columns"), recomputed here from the species themselves so that the report does not
 depend on the solver's derived ``SO2``/``PO2`` fields:
 

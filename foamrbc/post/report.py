@@ -384,7 +384,7 @@ def write_report(cases: list[Path], out_dir: Path | None = None, positions_m: li
 <body>
 <h1>foamrbc report</h1>
 <p>{html.escape(', '.join(c.label for c in series))} &middot; written {now} by foamrbc {html.escape(__version__)}.
-Series from each case's <code>{RESULTS_FILE}</code> (layout: docs/results.md).</p>
+Series from each case's <code>{RESULTS_FILE}</code> (layout: docs/reference/results-h5.md).</p>
 <h2>Cases</h2>
 <table><tr>{''.join(f'<th>{html.escape(h)}</th>' for h in header)}</tr>
 {''.join(_case_row(c) for c in series)}

@@ -25,7 +25,7 @@ Steps are keyed by time. A row whose time is not after the last stored step
 means the run was restarted from an earlier time: the stored steps (and
 profiles and remesh events) at or after that time are dropped first, the same
 rule rbcFoam applies to ``steps.csv`` on a restart. The layout is in
-:mod:`foamrbc.post.schema` and ``docs/results.md``.
+:mod:`foamrbc.post.schema` and ``docs/reference/results-h5.md``.
 """
 
 from __future__ import annotations

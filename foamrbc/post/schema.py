@@ -1,7 +1,7 @@
 """The layout of ``CASE/results.h5``: group names, units and meanings of the series.
 
 One place says what every dataset is, so the writer, the reader and
-``docs/results.md`` agree. Series are named as rbcFoam's ``steps.csv`` columns
+``docs/reference/results-h5.md`` agree. Series are named as rbcFoam's ``steps.csv`` columns
 (the unit is the name's suffix: ``time_s``, ``p_inlet_Pa``, ``centroid_x_m``);
 each dataset also carries ``units`` and ``description`` attributes.
 """

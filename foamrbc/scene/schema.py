@@ -146,7 +146,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "hemoglobin_tetramer_mM": _positive("Hb tetramer concentration in cytosol (MCHC 33.5 g/dL)", 5.2),
         "max_dt_s": _positive("largest species sub-step [s]: each flow step is split into equal sub-steps "
                               "(transport, then reactions) no longer than this; the splitting error is first "
-                              "order (docs/rbcFoam.md 'The species step')", 1.0e-4),
+                              "order (docs/method/oxygen.md, 'Species sub-steps')", 1.0e-4),
     },
 }
 
