@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import csv
 import io
 import re
 import tempfile
@@ -30,6 +29,7 @@ from foamrbc.foam import build
 from foamrbc.case.steps import solver_wall_time
 from foamrbc.run.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
+from foamrbc.case.rbc_case import RbcCase
 
 UM = 1e-6
 
@@ -47,8 +47,7 @@ def fixed_step_case(root: Path, scene_name: str, frame: str, size_um: float, ste
 
 
 def steps_of(case: Path) -> list[dict]:
-    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        return list(csv.DictReader(f))
+    return RbcCase(case).steps()
 
 
 def n_cells(case: Path) -> int:

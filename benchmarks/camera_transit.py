@@ -20,7 +20,6 @@ A killed run resumes: run the same command again.
 from __future__ import annotations
 
 import argparse
-import csv
 from pathlib import Path
 
 import numpy as np
@@ -32,6 +31,7 @@ from foamrbc.post.derived import mean_plasma_velocity, poiseuille_resistance, wi
 from foamrbc.case.steps import solver_wall_time
 from foamrbc.run.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
+from foamrbc.case.rbc_case import RbcCase
 
 UM = 1e-6
 
@@ -79,8 +79,7 @@ def sections(profile, x_min_um: float, x_max_um: float, settled_um: float) -> li
 
 
 def summary(case: Path, scene: dict) -> None:
-    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        rows = list(csv.DictReader(f))
+    rows = RbcCase(case).steps()
     col = lambda name: np.array([float(r[name]) for r in rows])  # noqa: E731
     n_cells = scene["cells"]["count"]
     mid = n_cells // 2  # the middle cell, as the seed reports for trains

@@ -20,19 +20,18 @@ Make and run the cases with benchmarks/camera_transit.py (``--scene bottleneck-c
 from __future__ import annotations
 
 import argparse
-import csv
 from pathlib import Path
 
 import numpy as np
 
 from foamrbc.scene import load_scene
+from foamrbc.case.rbc_case import RbcCase
 
 UM = 1e-6
 
 
 def series(case: Path) -> dict[str, np.ndarray]:
-    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        rows = list(csv.DictReader(f))
+    rows = RbcCase(case).steps()
     if not rows:
         raise SystemExit(f"{case}: no step in steps.csv yet")
     return {k: np.array([float(r[k]) for r in rows]) for k in

@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import argparse
 import contextlib
-import csv
 import io
 import tempfile
 from pathlib import Path
@@ -29,6 +28,7 @@ from foamrbc.case import make_case
 from foamrbc.cli import main as cli
 from foamrbc.foam import build
 from foamrbc.scene import load_scene, resolve
+from foamrbc.case.rbc_case import RbcCase
 
 
 def oxygen_case(root: Path, scene_name: str, chemistry: str, size_um: float, end_s: float, at_um: float) -> Path:
@@ -45,8 +45,7 @@ def oxygen_case(root: Path, scene_name: str, chemistry: str, size_um: float, end
 
 
 def step_costs(case: Path) -> dict[str, np.ndarray]:
-    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        rows = list(csv.DictReader(f))
+    rows = RbcCase(case).steps()
     col = lambda name: np.array([float(r[name]) for r in rows])  # noqa: E731
     wall = col("wall_time_s")
     # wall_time_s is the clock since this rbcFoam start (it restarts at each remesh): a step's cost

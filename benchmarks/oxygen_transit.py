@@ -19,7 +19,8 @@ import numpy as np
 from foamrbc.case import make_case
 from foamrbc.cli import main as cli
 from foamrbc.post import load
-from foamrbc.post.case_mesh import mesh_at, time_dirs
+from foamrbc.case.rbc_case import time_directories
+from foamrbc.post.case_mesh import mesh_at
 from foamrbc.post.oxygen import (case_mechanism, front_face_centres, hemoglobin_saturation, middle_cell,
                                  read_species_fields)
 from foamrbc.scene import load_scene
@@ -42,7 +43,7 @@ def written_times(case: Path) -> list[tuple[float, Path, Path]]:
     """(time, case or remesh archive, time directory) of every written time, the remeshes' archives
     (``history/remesh-N``, each a case of its own) included, in time order."""
     cases = [case, *sorted((case / "history").glob("remesh-*"))] if (case / "history").is_dir() else [case]
-    return sorted(((t, c, d) for c in cases for t, d in time_dirs(c) if t > 0), key=lambda item: item[0])
+    return sorted(((t, c, d) for c in cases for t, d in time_directories(c) if t > 0), key=lambda item: item[0])
 
 
 def lowest_saturation(case: Path, results, k: int, near_x: float | None = None) -> str:

@@ -12,7 +12,6 @@ differences between levels — the convergence the rbcFoam issue asks the note t
 from __future__ import annotations
 
 import argparse
-import csv
 import math
 import tempfile
 import time
@@ -23,6 +22,7 @@ from foamrbc.case import make_case
 from foamrbc.cli import main as foamrbc
 from foamrbc.run.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
+from foamrbc.case.rbc_case import RbcCase
 
 
 def run(root: Path, size: float, max_dt: float, end: float, at: float) -> dict:
@@ -36,8 +36,7 @@ def run(root: Path, size: float, max_dt: float, end: float, at: float) -> dict:
     started = time.perf_counter()
     code = foamrbc(["run", str(case)])
     wall = time.perf_counter() - started
-    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        rows = list(csv.DictReader(f))
+    rows = RbcCase(case).steps()
     # compared at `at`, not at the end: the window is 75 um, and past ~80 ms the cell is close
     # enough to the outlet's imposed profile for L/D to feel it (0.63 -> 0.68 by 92 ms, where the
     # cell leaves the meshed stretch and the run stops)

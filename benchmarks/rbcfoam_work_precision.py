@@ -16,7 +16,6 @@ error), and the finest mesh at each larger step (time error).
 from __future__ import annotations
 
 import argparse
-import csv
 import re
 import tempfile
 import time
@@ -26,6 +25,7 @@ from foamrbc.case import make_case
 from foamrbc.foam import build, run_program
 from foamrbc.foam.build import built_env
 from foamrbc.scene import load_scene, resolve
+from foamrbc.case.rbc_case import RbcCase
 
 
 def parachute_case(root: Path, size_um: float, dt: float, end: float) -> Path:
@@ -48,8 +48,7 @@ def run_rbcfoam(case: Path) -> dict:
     run_program("rbcFoam", case, env=built_env(), check=False)
     wall = time.perf_counter() - started
     status = (case / "postProcessing" / "rbcFoam" / "status").read_text()
-    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        rows = list(csv.DictReader(f))
+    rows = RbcCase(case).steps()
     outer = sum(int(float(r["outer_iterations"])) for r in rows)
     last = rows[-1]
     return {"wall": wall, "steps": len(rows), "outer": outer, "time": float(last["time_s"]),

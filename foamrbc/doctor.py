@@ -5,7 +5,7 @@ from __future__ import annotations
 import importlib.metadata
 import platform
 
-PYTHON_DEPS = ("numpy", "scipy", "pyyaml", "gmsh", "meshio", "pyvista", "h5py", "cantera", "PyFoam",
+PYTHON_DEPS = ("numpy", "scipy", "pyyaml", "gmsh", "meshio", "pyvista", "h5py", "cantera", "foamlib",
                "matplotlib", "tqdm", "pytest")
 
 

@@ -12,7 +12,6 @@ in the hard part (the constrictions start right in front of the cell), not a tra
 
 from __future__ import annotations
 
-import csv
 import math
 import shutil
 import subprocess
@@ -22,6 +21,7 @@ import pytest
 
 from foamrbc.case import make_case
 from foamrbc.scene import load_scene, resolve
+from foamrbc.case.rbc_case import RbcCase
 
 pytestmark = [pytest.mark.openfoam, pytest.mark.build, pytest.mark.slow,
               pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
@@ -43,8 +43,7 @@ def _run(tmp_path, scene) -> tuple[subprocess.CompletedProcess, list[dict]]:
     make_case(scene, case, progress=lambda *_: None)
     proc = subprocess.run([sys.executable, "-m", "foamrbc.cli", "run", str(case)],
                           capture_output=True, text=True, timeout=TIMEOUT_S)
-    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        rows = list(csv.DictReader(f))
+    rows = RbcCase(case).steps()
     return proc, rows
 
 

@@ -65,20 +65,21 @@ def test_run_on_a_scene_without_its_solver_says_what_is_missing(tmp_path, capsys
 
 
 def test_rendered_dictionaries_parse_and_carry_the_scene(tmp_path):
-    """Every rendered dictionary is valid OpenFOAM syntax (PyFoam's parser) with the scene's values."""
-    from PyFoam.RunDictionary.ParsedParameterFile import ParsedParameterFile
+    """Every rendered dictionary is valid OpenFOAM syntax (foamlib's parser, the case owner's) with
+    the scene's values."""
+    from foamlib import FoamFile
 
     scene = load_scene("capillary-1")
     case = tmp_path / "c1"
     make_case(scene, case, progress=lambda *_: None)
     for rel in ("system/controlDict", "system/fvSchemes", "system/fvSolution",
                 "constant/transportProperties", "constant/membraneProperties"):
-        ParsedParameterFile(str(case / rel))  # raises on a syntax error
-    transport = ParsedParameterFile(str(case / "constant/transportProperties"))
+        FoamFile(case / rel).as_dict()  # raises on a syntax error
+    transport = FoamFile(case / "constant/transportProperties")
     assert transport["zones"]["plasma"]["mu"] == pytest.approx(scene["fluid"]["plasma_viscosity_Pa_s"])
     assert transport["zones"]["cytosol"]["mu"] == pytest.approx(scene["fluid"]["cytosol_viscosity_Pa_s"])
     assert transport["nu"] == pytest.approx(scene["fluid"]["plasma_viscosity_Pa_s"] / scene["fluid"]["density_kg_m3"])
-    law = ParsedParameterFile(str(case / "constant/membraneProperties"))["mechanicalLaw"]
+    law = FoamFile(case / "constant/membraneProperties")["mechanicalLaw"]
     assert law["type"] == "yeoh"
     assert law["G0"] == pytest.approx(56.5) and law["C"] == pytest.approx(1.883)
 

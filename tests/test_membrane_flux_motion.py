@@ -13,7 +13,6 @@ they do not, and it does not.
 
 from __future__ import annotations
 
-import csv
 import re
 import shutil
 
@@ -27,6 +26,7 @@ from foamrbc.foam.fields import read_internal_field
 from foamrbc.mesh.measure import outer_membrane_faces, read_points, read_polymesh
 from foamrbc.scene import load_scene, resolve
 from foamrbc.verification.controls import set_rbc_controls
+from foamrbc.case.rbc_case import RbcCase
 
 pytestmark = [pytest.mark.openfoam, pytest.mark.build,
               pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
@@ -136,8 +136,7 @@ def _sweep_mismatch(case):
 
 def _volumes(case):
     v0 = float((case / "constant" / "redCellVolumes0").read_text().split("(")[-1].split(")")[0])
-    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        rows = list(csv.DictReader(f))
+    rows = RbcCase(case).steps()
     assert all(float(r["volume_correction_0"]) == 0 for r in rows)
     return np.array([float(r["volume_m3_0"]) for r in rows]) / v0 - 1
 

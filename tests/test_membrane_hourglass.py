@@ -8,7 +8,6 @@ back, the damping must.
 
 from __future__ import annotations
 
-import csv
 import shutil
 
 import numpy as np
@@ -21,6 +20,7 @@ from foamrbc.foam.fields import write_vector_list
 from foamrbc.mesh.measure import outer_membrane_faces, read_polymesh
 from foamrbc.scene import load_scene, resolve
 from foamrbc.verification.controls import set_rbc_controls
+from foamrbc.case.rbc_case import RbcCase
 
 pytestmark = [pytest.mark.openfoam, pytest.mark.build,
               pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
@@ -59,8 +59,7 @@ def _hourglass_series(root, omega: float, spike_m: float) -> np.ndarray:
         points[twins, 1:] *= (r[top] + spike_m) / r[top]
         write_vector_list(case / "constant" / "polyMesh" / "points", "points", points)
     run_program("rbcFoam", case, env=built_env())
-    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        return np.array([float(r["membrane_hourglass_m"]) for r in csv.DictReader(f)])
+    return np.array([float(r["membrane_hourglass_m"]) for r in RbcCase(case).steps()])
 
 
 def test_damping_removes_a_spike_the_stress_does_not_see(tmp_path):

@@ -5,7 +5,6 @@ The verification cases against exact answers are in test_rbcfoam_verification.py
 
 from __future__ import annotations
 
-import csv
 import re
 import shutil
 
@@ -17,6 +16,7 @@ from foamrbc.errors import OpenFOAMError
 from foamrbc.foam import build, run_program
 from foamrbc.foam.build import built_env
 from foamrbc.scene import load_scene
+from foamrbc.case.rbc_case import RbcCase
 
 pytestmark = [pytest.mark.openfoam, pytest.mark.build,
               pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
@@ -29,8 +29,7 @@ def test_smoke_scene_runs_and_writes_its_records(tmp_path, capsys):
     # the one-line summary at the end: distance, steps, remeshes, wall time
     summary = [line for line in capsys.readouterr().out.splitlines() if "cells moved" in line]
     assert len(summary) == 1 and " 2 steps, 0 remeshes, wall time " in summary[0], summary
-    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        rows = list(csv.DictReader(f))
+    rows = RbcCase(case).steps()
     scene = load_scene(case / "scene.yaml")
     expected_steps = round(scene["time"]["end_s"] / scene["time"]["dt_s"])
     assert len(rows) == expected_steps

@@ -9,7 +9,6 @@ mesh across the quality limits is retried once with half the step before the run
 
 from __future__ import annotations
 
-import csv
 import re
 import shutil
 from pathlib import Path
@@ -22,6 +21,7 @@ from foamrbc.foam import build, run_program
 from foamrbc.foam.build import built_env
 from foamrbc.scene import load_scene, resolve
 from foamrbc.verification.controls import set_rbc_controls
+from foamrbc.case.rbc_case import RbcCase
 
 pytestmark = [pytest.mark.openfoam, pytest.mark.build,
               pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
@@ -38,8 +38,7 @@ def _smoke(end_s: float, dt_s: float, adaptive: bool, **quality) -> dict:
 
 
 def _rows(case: Path) -> list[dict[str, float]]:
-    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+    return RbcCase(case).steps()
 
 
 def _run_solver(case: Path) -> str:

@@ -10,7 +10,6 @@ steps (the same step sequence in the runs compared).
 from __future__ import annotations
 
 import copy
-import csv
 import math
 import re
 import shutil
@@ -26,6 +25,7 @@ from foamrbc.foam import build, run_program
 from foamrbc.foam.build import built_env
 from foamrbc.mesh.measure import cell_volumes, read_points, read_polymesh, wedge_angle, zone_points
 from foamrbc.scene import load_scene, resolve
+from foamrbc.case.rbc_case import RbcCase
 
 pytestmark = [pytest.mark.openfoam, pytest.mark.build,
               pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
@@ -45,8 +45,7 @@ def _scene(name: str, frame: str, end_s: float, dt_s: float, write_s: float, **s
 
 
 def _rows(case: Path) -> list[dict[str, float]]:
-    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+    return RbcCase(case).steps()
 
 
 def _times(case: Path) -> list[Path]:

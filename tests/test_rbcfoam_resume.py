@@ -18,6 +18,7 @@ from foamrbc.cli import main
 from foamrbc.foam import build
 from foamrbc.run import set_aside_incomplete_times
 from foamrbc.scene import load_scene, resolve
+from foamrbc.case.rbc_case import RbcCase
 
 pytestmark = [pytest.mark.openfoam, pytest.mark.build,
               pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
@@ -38,8 +39,7 @@ def _smoke_case(path, species=False):
 
 
 def _rows(case):
-    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        return list(csv.DictReader(f))
+    return RbcCase(case).steps()
 
 
 def _run_killed_and_resumed(case):

@@ -6,7 +6,6 @@ chosen meshes are in benchmarks/ and docs/validation/verification.md.
 
 from __future__ import annotations
 
-import csv
 import math
 import re
 import shutil
@@ -25,6 +24,7 @@ from foamrbc.run.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
 from foamrbc.verification.relaxation import write_stretched_cell
 from foamrbc.verification.sphere import measure_at_rest, write_prestressed_sphere
+from foamrbc.case.rbc_case import RbcCase
 
 pytestmark = [pytest.mark.openfoam, pytest.mark.build,
               pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
@@ -74,8 +74,7 @@ def test_stretched_cell_relaxes_to_its_reference_shape_keeping_its_volume(tmp_pa
 
 
 def _steps(case):
-    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        return list(csv.DictReader(f))
+    return RbcCase(case).steps()
 
 
 def _set_control(case, key, value):

@@ -8,7 +8,6 @@ with species after two steps of rbcFoam (so the fields are no longer uniform).
 
 from __future__ import annotations
 
-import csv
 import re
 import shutil
 from pathlib import Path
@@ -26,6 +25,7 @@ from foamrbc.mesh.measure import cell_volumes, read_points, read_polymesh
 from foamrbc.run.remesh import remesh
 from foamrbc.scene import load_scene, resolve
 from foamrbc.case.species import mechanism_for
+from foamrbc.case.rbc_case import RbcCase
 
 pytestmark = [pytest.mark.openfoam, pytest.mark.build,
               pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
@@ -48,8 +48,7 @@ def species_smoke_case(path: Path, steps: int, max_non_orthogonality_deg: float 
 
 
 def _rows(case: Path) -> list[dict]:
-    with open(case / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        return list(csv.DictReader(f))
+    return RbcCase(case).steps()
 
 
 def _state(case_part: Path, time_name: str, scene: dict):

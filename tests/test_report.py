@@ -414,12 +414,14 @@ def test_a_written_time_moved_by_a_remesh_is_found_in_its_archive(tmp_path):
     """A remesh moves the times before it into history/remesh-N (a case of its own): renders of
     such a time must read it, and the mesh, from there; the case's own copy wins (a remesh time
     is in both, remapped in the case)."""
-    from foamrbc.post.case_mesh import locate_time_dir
+    from foamrbc.case.rbc_case import RbcCase
+
+    locate_time_dir = RbcCase(tmp_path).locate_time
 
     for d in ("0.5", "history/remesh-1/0.2", "history/remesh-2/0.5", "history/remesh-2/0.4"):
         (tmp_path / d).mkdir(parents=True)
-    assert locate_time_dir(tmp_path, "0.5") == (tmp_path, tmp_path / "0.5")
+    assert locate_time_dir("0.5") == (tmp_path, tmp_path / "0.5")
     archive = tmp_path / "history" / "remesh-2"
-    assert locate_time_dir(tmp_path, "0.4") == (archive, archive / "0.4")
-    assert locate_time_dir(tmp_path, "0.2") == (tmp_path / "history" / "remesh-1", tmp_path / "history" / "remesh-1" / "0.2")
-    assert locate_time_dir(tmp_path, "0.3") is None
+    assert locate_time_dir("0.4") == (archive, archive / "0.4")
+    assert locate_time_dir("0.2") == (tmp_path / "history" / "remesh-1", tmp_path / "history" / "remesh-1" / "0.2")
+    assert locate_time_dir("0.3") is None

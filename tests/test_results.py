@@ -270,3 +270,35 @@ def test_killed_rbcfoam_run_keeps_every_completed_step(case):
     assert all(np.isfinite(res.cells["centroid_x_m"][:, 0]))
     # the membrane profile at 1e-5 s (the first output) is stored; later ones when written
     assert res.profiles[0].time_s == 0 and any(p.source == "1e-05" for p in res.profiles)
+
+
+def test_every_remesh_of_a_run_is_in_results_h5_across_restarts_and_a_resume(case):
+    """results.h5's remesh events mirror remeshes.csv: a transit's remeshes (here four), the
+    restarts from each remesh time (steps.csv rewritten from there, as rbcFoam does) and a resume
+    from an earlier written time after a kill lose none of them (capillary-1 kept 2 of its 11)."""
+    from foamrbc.case.rbc_case import RbcCase, RemeshRecord
+
+    rbc, lines = RbcCase(case), []
+    for n, at_step in enumerate((5, 9, 14, 20), start=1):
+        lines += [step_line(i) for i in range(len(lines), at_step)]
+        write_csv(case, lines)
+        sync_from_steps_csv(case)
+        t = (at_step) * 2e-6
+        rbc.record_remesh(RemeshRecord(t, 2000, 2010 + n, 0.5, f"history/remesh-{n}", False,
+                                       f"mesh quality: max non-orthogonality 70.{n} (limit 70)"))
+        lines = lines[:at_step - 1]  # the restart rewrites steps.csv from the remesh time
+        write_csv(case, lines)
+        sync_from_steps_csv(case)
+    lines += [step_line(i) for i in range(len(lines), 30)]
+    write_csv(case, lines)
+    sync_from_steps_csv(case)
+    # killed; the resume starts from an earlier written time than the last step
+    write_csv(case, lines[:24])
+    sync_from_steps_csv(case)
+    write_csv(case, lines[:24] + [step_line(i, t0=-1e-9) for i in range(24, 28)])  # steps of another length
+    sync_from_steps_csv(case)
+
+    events = load(case).remesh_events
+    assert events == [(r.time_s, r.reason) for r in rbc.remeshes()]
+    assert len(events) == 4 and [round(t / 2e-6) for t, _ in events] == [5, 9, 14, 20]
+    assert load(case).n_steps == 28

@@ -2,34 +2,35 @@
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 
 import numpy as np
 
-_UNIFORM = re.compile(r"internalField\s+uniform\s+(\([^)]*\)|[^;]+);")
-_NONUNIFORM = re.compile(r"internalField\s+nonuniform\s+List<(\w+)>\s*(\d+)\s*\(")
+_WIDTH = {"Scalar": 1, "Vector": 3, "SymmTensor": 6, "Tensor": 9}
 
 
 def read_internal_field(path: Path | str, n_cells: int | None = None) -> np.ndarray:
-    """Values of ``internalField`` as an (N,) or (N, k) array; a uniform field needs ``n_cells``."""
-    text = Path(path).read_text()
-    m = _NONUNIFORM.search(text)
-    if m:
-        kind, n = m.group(1), int(m.group(2))
-        start = m.end()
-        end = text.index("\n)", start)
-        body = text[start:end].replace("(", " ").replace(")", " ")
-        values = np.array(body.split(), dtype=float)
-        width = {"scalar": 1, "vector": 3, "symmTensor": 6, "tensor": 9}[kind]
-        return values.reshape(n, width) if width > 1 else values
-    m = _UNIFORM.search(text)
-    if not m:
-        raise ValueError(f"{path}: no internalField found")
+    """Values of ``internalField`` as an (N,) or (N, k) array; a uniform field needs ``n_cells``.
+
+    Read with foamlib (the case's dictionaries are, see foamrbc.case.rbc_case); a file that does
+    not parse (being written, or cut by a kill) raises ValueError."""
+    from foamlib import FoamFile
+
+    try:
+        field = FoamFile(path)
+        value = np.asarray(field["internalField"], dtype=float)
+        kind = str(field.class_ or "")
+    except (KeyError, OSError):
+        raise
+    except Exception as exc:  # foamlib's parse errors: an incomplete or foreign file
+        raise ValueError(f"{path}: no readable internalField ({exc})") from exc
+    width = next((w for name, w in _WIDTH.items() if kind.endswith(f"{name}Field")), None)
+    uniform = value.ndim == 0 or (value.ndim == 1 and width not in (None, 1) and value.size == width)
+    if not uniform:
+        return value
     if n_cells is None:
         raise ValueError(f"{path}: uniform internalField; pass n_cells")
-    value = np.array(m.group(1).strip("()").split(), dtype=float)
-    return np.tile(value, (n_cells, 1)) if value.size > 1 else np.full(n_cells, value[0])
+    return np.tile(value, (n_cells, 1)) if value.size > 1 else np.full(n_cells, float(value))
 
 
 def write_vector_list(path: Path | str, obj: str, values: np.ndarray) -> None:

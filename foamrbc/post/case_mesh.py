@@ -1,4 +1,4 @@
-"""The case's mesh as it was at a written time, and the written times themselves.
+"""The case's mesh as it was at a written time (the times themselves: foamrbc.case.rbc_case).
 
 rbcFoam moves the points and writes them to ``TIME/polyMesh/points``; the
 topology stays in ``constant/polyMesh`` until a remesh writes a whole
@@ -14,35 +14,6 @@ from pathlib import Path
 import numpy as np
 
 from ..mesh.measure import PolyMesh, read_points, read_polymesh
-
-
-def time_dirs(case_dir: Path | str) -> list[tuple[float, Path]]:
-    """(time [s], directory) of every numeric time directory, in time order."""
-    out = []
-    for p in Path(case_dir).iterdir():
-        if not p.is_dir():
-            continue
-        try:
-            t = float(p.name)
-        except ValueError:
-            continue
-        out.append((t, p))
-    return sorted(out, key=lambda item: item[0])
-
-
-def locate_time_dir(case_dir: Path | str, name: str) -> tuple[Path, Path] | None:
-    """(the case it belongs to, the directory) of the written time ``name``: the case's own, else
-    the remesh archive that kept it (``history/remesh-N``, each a case of its own with the mesh of
-    its period; a remesh moves the times before it there). None if neither has it."""
-    case_dir = Path(case_dir)
-    if (case_dir / name).is_dir():
-        return case_dir, case_dir / name
-    # the latest first: a remesh time is in two archives, and the later one holds its remapped copy
-    archives = [a for a in (case_dir / "history").glob("remesh-*") if a.name[len("remesh-"):].isdigit()]
-    for archive in sorted(archives, key=lambda a: int(a.name[len("remesh-"):]), reverse=True):
-        if (archive / name).is_dir():
-            return archive, archive / name
-    return None
 
 
 def mesh_at(case_dir: Path | str, time_dir: Path | None, constant: PolyMesh | None = None) -> PolyMesh:

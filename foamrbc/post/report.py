@@ -38,7 +38,8 @@ from ..chemistry.units import MMHG_PA
 from ..foam.fields import read_internal_field
 from ..mesh.measure import PolyMesh
 from . import oxygen, plots, renders
-from .case_mesh import locate_time_dir, mesh_at
+from ..case.rbc_case import RbcCase
+from .case_mesh import mesh_at
 from .derived import derive, local_radius, window_bounds
 from .membrane_profile import outer_membrane_profiles
 from .reader import ProfileSet, Results, load
@@ -151,7 +152,7 @@ def render_case(results: Results, label: str, out_dir: Path, positions_m: list[f
         where = f"t = {profile.time_s * 1e3:.4g} ms, cells at x = {profile_position(profile) * 1e6:.2f} µm"
         x_range = view_range(results, profile)
         wall = _wall(results, x_range)
-        found = locate_time_dir(results.case, profile.source) if profile.source else None
+        found = RbcCase(results.case).locate_time(profile.source) if profile.source else None
         owner, time_dir = found if found else (results.case, None)
         try:
             if time_dir is not None and (time_dir / "U").is_file() and (time_dir / "p").is_file():
@@ -236,7 +237,7 @@ def render_oxygen(results: Results, label: str, out_dir: Path, positions_m: list
     constants: dict[Path, PolyMesh] = {}
     for i, profile in enumerate(oxygen_profiles(results, positions_m)):
         where = f"t = {profile.time_s * 1e3:.4g} ms, cells at x = {profile_position(profile) * 1e6:.2f} µm"
-        owner, time_dir = locate_time_dir(results.case, profile.source) or (results.case, results.case / profile.source)
+        owner, time_dir = RbcCase(results.case).locate_time(profile.source) or (results.case, results.case / profile.source)
         try:
             if owner not in constants:
                 constants[owner] = mesh_at(owner, None)

@@ -45,14 +45,12 @@ import numpy as np
 from .. import __version__
 from ..errors import FoamrbcError
 from . import schema
-from .case_mesh import mesh_at, time_dirs
+from ..case.rbc_case import REMESH_LOG, RbcCase
+from .case_mesh import mesh_at
 from .membrane_profile import outer_membrane_profiles
-from ..case.steps import read_step_dicts, steps_csv_path
 
 #: relative tolerance when matching times written with 12 significant digits
 TIME_RTOL = 1e-9
-STATUS_FILE = Path("postProcessing") / "rbcFoam" / "status"
-_STATUS_ENTRY = re.compile(r'^\s*(\w+)\s+("(?:[^"]*)"|[^;]*);', re.M)
 _STR = h5py.string_dtype()
 
 
@@ -164,7 +162,8 @@ def _profile_groups(f: h5py.File) -> list[h5py.Group]:
 
 
 def _drop_from(f: h5py.File, time_s: float) -> None:
-    """Forget steps, profiles and remesh events at or after ``time_s`` (a restart from earlier)."""
+    """Forget steps and profiles at or after ``time_s`` (a restart from earlier). The remesh events
+    are not dropped: they mirror remeshes.csv (:func:`_sync_remesh_events`)."""
     cut = time_s * (1 - TIME_RTOL)
     steps = f[schema.STEPS]
     times = _stored_times(f)
@@ -172,10 +171,6 @@ def _drop_from(f: h5py.File, time_s: float) -> None:
     for g in _profile_groups(f):
         if float(g.attrs["time_s"]) >= cut:
             del f[schema.PROFILES][g.name.rsplit("/", 1)[1]]
-    events = f[schema.REMESH_EVENTS]
-    keep = int(np.sum(events["time_s"][:] < cut))
-    for name in ("time_s", "reason"):
-        events[name].resize((keep,))
 
 
 def _append_steps(f: h5py.File, rows: Sequence[dict[str, float]]) -> None:
@@ -257,6 +252,21 @@ def _add_remesh_event(f: h5py.File, time_s: float, reason: str) -> None:
         events[name][e] = value
 
 
+def _stored_remesh_events(f: h5py.File) -> list[tuple[float, str]]:
+    events = f[schema.REMESH_EVENTS]
+    reasons = [r.decode() if isinstance(r, bytes) else str(r) for r in events["reason"][:]]
+    return list(zip((float(t) for t in events["time_s"][:]), reasons))
+
+
+def _sync_remesh_events(f: h5py.File, remeshes: Sequence[tuple[float, str]]) -> None:
+    """Make the remesh events those of remeshes.csv, every remesh of the run in order."""
+    events = f[schema.REMESH_EVENTS]
+    for name, values in (("time_s", [r[0] for r in remeshes]), ("reason", [r[1] for r in remeshes])):
+        events[name].resize((len(remeshes),))
+        if remeshes:
+            events[name][:] = values
+
+
 def _set_run_status(f: h5py.File, status: dict) -> None:
     g = f.require_group(schema.RUN_STATUS)
     g.attrs["state"] = str(status.get("state", "unknown"))
@@ -326,12 +336,9 @@ def _scene_yaml(case_dir: Path, scene: dict | None) -> str:
 
 
 def read_run_status(case_dir: Path | str) -> dict | None:
-    """rbcFoam's ``postProcessing/rbcFoam/status`` (state, time, reason) or None."""
-    path = Path(case_dir) / STATUS_FILE
-    if not path.is_file():
-        return None
-    entries = {k: v.strip('"') for k, v in _STATUS_ENTRY.findall(path.read_text(errors="replace"))}
-    return entries if "state" in entries else None
+    """rbcFoam's stop status (state, time, reason) or None before it has stopped."""
+    status = RbcCase(case_dir).status()
+    return None if status is None else {"state": status.state, "time": status.time_s, "reason": status.reason}
 
 
 def _same_status(stored: tuple | None, status: dict) -> bool:
@@ -355,20 +362,25 @@ def _new_rows(stored: np.ndarray, rows: list[dict[str, float]]) -> list[dict[str
 def sync_from_steps_csv(case_dir: Path | str) -> dict[str, int]:
     """Bring results.h5 up to date with steps.csv, the written time directories and the status.
 
-    Appends only the steps not stored yet, adds the outer membrane profile of
+    Appends only the steps not stored yet, makes the remesh events those of remeshes.csv (every
+    remesh of the run, whatever restarts came between), adds the outer membrane profile of
     every cell for each written time not stored yet (only times up to the last
     completed step: a later directory may be a leftover being rewritten), and
     records the solver's stop status. Returns what was added.
     """
     case_dir = Path(case_dir)
     path = results_path(case_dir)
-    rows = read_step_dicts(steps_csv_path(case_dir))
+    rbc = RbcCase(case_dir)
+    rows = rbc.steps()
     status = read_run_status(case_dir)
+    # the run's remeshes (None: no remeshes.csv, the events are the writer's alone)
+    remeshes = [(r.time_s, r.reason) for r in rbc.remeshes()] if (case_dir / REMESH_LOG).is_file() else None
 
-    stored_times, stored_profile_times, stored_status = np.empty(0), [], None
+    stored_times, stored_profile_times, stored_status, stored_remeshes = np.empty(0), [], None, []
     if path.exists():
         with h5py.File(path, "r") as f:
             stored_times = _stored_times(f)
+            stored_remeshes = _stored_remesh_events(f)
             stored_profile_times = [float(g.attrs["time_s"]) for g in _profile_groups(f)]
             if schema.RUN_STATUS in f:
                 a = f[schema.RUN_STATUS].attrs
@@ -382,7 +394,7 @@ def sync_from_steps_csv(case_dir: Path | str) -> dict[str, int]:
 
     new_profiles = []
     constant = None
-    for t, directory in time_dirs(case_dir):
+    for t, directory in rbc.times():
         if t > last_step * (1 + TIME_RTOL):
             break
         if any(np.isclose(t, s, rtol=TIME_RTOL, atol=0) for s in stored_profile_times):
@@ -396,8 +408,10 @@ def sync_from_steps_csv(case_dir: Path | str) -> dict[str, int]:
             continue  # being written (or cut by a kill): the next sync will see it whole
 
     status_changed = status is not None and not _same_status(stored_status, status)
+    remeshes_changed = remeshes is not None and (len(remeshes) != len(stored_remeshes) or any(
+        a[1] != b[1] or not np.isclose(a[0], b[0], rtol=TIME_RTOL, atol=0) for a, b in zip(remeshes, stored_remeshes)))
 
-    if path.exists() and not (new_rows or new_profiles or status_changed):
+    if path.exists() and not (new_rows or new_profiles or status_changed or remeshes_changed):
         return {"steps": 0, "profiles": 0}
     writer = ResultsWriter(case_dir)  # creates the file with the case's scene and versions if needed
     with _transaction(writer.path) as f:
@@ -406,4 +420,6 @@ def sync_from_steps_csv(case_dir: Path | str) -> dict[str, int]:
             _add_profiles(f, t, profiles, source=source)
         if status_changed:
             _set_run_status(f, status)
+        if remeshes_changed:
+            _sync_remesh_events(f, remeshes)
     return {"steps": len(new_rows), "profiles": len(new_profiles)}

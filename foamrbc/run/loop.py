@@ -14,10 +14,8 @@ interrupted steady solve continues from its latest written iteration.
 
 from __future__ import annotations
 
-import csv
 import math
 import re
-import shutil
 import sys
 import time
 from pathlib import Path
@@ -26,41 +24,8 @@ from tqdm import tqdm
 
 from ..scene import layout
 from ..case import application, needs_mesh
+from ..case.rbc_case import RbcCase
 from ..errors import FoamrbcError, MissingPhysicsError
-from ..scene import load_scene
-
-FINISHED = "finished"
-
-
-def _state_dir(case: Path) -> Path:
-    d = case / ".foamrbc"
-    d.mkdir(exist_ok=True)
-    return d
-
-
-def _time_dirs(case: Path) -> list[Path]:
-    out = []
-    for p in case.iterdir():
-        try:
-            float(p.name)
-        except ValueError:
-            continue
-        if p.is_dir():
-            out.append(p)
-    return sorted(out, key=lambda p: float(p.name))
-
-
-def _discard_results(case: Path) -> None:
-    for d in _time_dirs(case):
-        if float(d.name) != 0:
-            shutil.rmtree(d)
-    for name in ("postProcessing", ".foamrbc", "results.h5", "report"):
-        path = case / name
-        if path.is_dir():
-            shutil.rmtree(path)
-        elif path.exists():
-            path.unlink()
-
 
 def read_surface_field_value(case: Path, function: str) -> list[tuple[float, float]]:
     """(time, value) rows of a surfaceFieldValue function object, across restarts."""
@@ -138,45 +103,29 @@ def set_aside_incomplete_times(case: Path) -> list[str]:
     species afresh from the initial state, silently."""
     from .species_remap import species_fields
 
-    scene = load_scene(case / "scene.yaml")
+    rbc = RbcCase(case)
+    scene = rbc.scene
     fields = ["U", "p", *(species_fields(scene) if scene["physics"]["species"] else [])]
-    owner = (case / "constant" / "polyMesh" / "owner").read_text(errors="replace")
-    m = re.search(r"nCells:\s*(\d+)\s+nFaces", owner)
-    n_points = re.search(r"nPoints:\s*(\d+)", owner)
-    if not m or not n_points:
+    size = rbc.mesh_size()
+    if size is None:
         return []
     moved = []
-    for t in reversed(_time_dirs(case)):
-        if float(t.name) == 0 or _complete(t, fields, int(m.group(1)), int(n_points.group(1))):
+    for t, directory in reversed(rbc.times()):
+        if t == 0 or _complete(directory, fields, *size):
             break
-        target = case / "history" / f"incomplete-{t.name}"
-        target.parent.mkdir(exist_ok=True)
-        shutil.move(str(t), target)
-        moved.append(t.name)
+        rbc.set_aside(directory, "incomplete")
+        moved.append(directory.name)
     return moved
 
 
 FUTILE_REMESHES = 3
 
 
-def _step_count(case: Path) -> int:
-    steps_csv = case / "postProcessing" / "rbcFoam" / "steps.csv"
-    if not steps_csv.is_file():
-        return 0
-    with open(steps_csv) as f:
-        return max(0, sum(1 for _ in f) - 1)
-
-
 def run_summary(case: Path, scene: dict, wall_s: float) -> str:
     """One line for the end of a run: simulated time, distance the cells travelled, steps, remeshes,
     wall time of this invocation."""
-    from .remesh import remesh_count
-
-    steps_csv = case / "postProcessing" / "rbcFoam" / "steps.csv"
-    rows = []
-    if steps_csv.is_file():
-        with open(steps_csv) as f:
-            rows = list(csv.DictReader(f))
+    rbc = RbcCase(case)
+    rows = rbc.steps()
     if not rows:
         return f"{case}: no step completed ({wall_s:.0f} s)"
     n = scene["cells"]["count"]
@@ -187,10 +136,10 @@ def run_summary(case: Path, scene: dict, wall_s: float) -> str:
     # the first step's start is one step before its end; cells move ~U dt in it
     first, last = rows[0], rows[-1]
     start_x = mean_x(first) - float(first["dt_s"]) * sum(float(first[f"velocity_x_m_s_{k}"]) for k in range(n)) / n
-    frozen = sum(1 for row in rows if row.get("flow_frozen") == "1")
+    frozen = sum(1 for row in rows if row.get("flow_frozen") == 1)
     steps = f"{len(rows)} steps ({frozen} with the flow frozen)" if frozen else f"{len(rows)} steps"
     return (f"{case}: t = {float(last['time_s']):.6g} s, cells moved {1e6 * (mean_x(last) - start_x):.2f} um "
-            f"(now at {1e6 * mean_x(last):.2f} um), {steps}, {remesh_count(case)} remeshes, "
+            f"(now at {1e6 * mean_x(last):.2f} um), {steps}, {rbc.remesh_count()} remeshes, "
             f"wall time {wall_s:.0f} s")
 
 
@@ -200,16 +149,16 @@ def _retry_on_a_fresh_mesh(case: Path, scene: dict, outcome, last_remesh: float 
     this very time (then the fresh mesh did not help, and the run stops with the reason)."""
     if outcome.state != "diverged" or "minDeltaT reached" not in outcome.reason or not scene["quality"]["remesh"]:
         return False
-    latest = float(max(_time_dirs(case), key=lambda p: float(p.name)).name)
+    latest = RbcCase(case).times()[-1][0]
     return latest > 0 and (last_remesh is None or latest > last_remesh)
 
 
-def _run_cells(case: Path, scene: dict, marker: Path) -> None:
+def _run_cells(rbc: RbcCase, scene: dict) -> None:
     from .solver import SolverOutcome, run_rbcfoam
 
-    from ..post.results import ResultsWriter
     from .remesh import remesh
 
+    case = rbc.path
     started = time.perf_counter()
     for name in set_aside_incomplete_times(case):
         print(f"{case}: time {name} was cut short (killed while writing?); set aside in "
@@ -218,7 +167,7 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
     # remeshes in a row that each bought at most one step: the fresh mesh is as bad as the old one
     # (the membrane band itself is distorted, which remeshing the fluid cannot mend)
     futile = 0
-    steps_before = _step_count(case)
+    steps_before = rbc.step_count()
     while True:
         outcome = run_rbcfoam(case, scene)
         if _retry_on_a_fresh_mesh(case, scene, outcome, last_remesh):
@@ -232,7 +181,7 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
             # the seed's standard ALE has no remeshing: where the mesh fails is the result
             outcome = SolverOutcome("stopped", outcome.time_s, f"{outcome.reason}; quality.remesh is off")
             break
-        steps_now = _step_count(case)
+        steps_now = rbc.step_count()
         futile = futile + 1 if steps_now - steps_before <= 1 else 0
         steps_before = steps_now
         if futile >= FUTILE_REMESHES:
@@ -241,13 +190,12 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
                 f"{outcome.time_s:.6g} s: {outcome.reason}): a fresh mesh of the fluid does not restore the "
                 "quality, so the membrane's own cells are distorted (a kink the membrane mesh does not resolve: "
                 "try a finer mesh.size_um or more mesh.membrane_layers). Everything computed so far is kept.")
-        latest = max(_time_dirs(case), key=lambda p: float(p.name))
+        latest = rbc.latest_time()
         if last_remesh is not None and float(latest.name) <= last_remesh:
             raise FoamrbcError(
                 f"rbcFoam asked for a remesh at t = {latest.name} s again, right after remeshing there "
                 f"({outcome.reason}); the new mesh is no better. Everything computed so far is kept.")
         summary = remesh(case, scene, latest.name, outcome.reason)
-        ResultsWriter(case).add_remesh_event(float(latest.name), outcome.reason)
         last_remesh = float(latest.name)
         species = "" if "species_max_rescale" not in summary else (
             f"; species conserved per red cell's zone (the overlap mapping was off by at most "
@@ -258,10 +206,10 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
               f"{summary['archive']}{species}", file=sys.stderr)
     print(run_summary(case, scene, time.perf_counter() - started))
     if outcome.state == "finished":
-        marker.write_text(f"rbcFoam t = {outcome.time_s}\n")
+        rbc.mark_finished(f"rbcFoam t = {outcome.time_s}")
         return
     if outcome.state == "stopped":
-        marker.write_text(f"rbcFoam stopped at t = {outcome.time_s}: {outcome.reason}\n")
+        rbc.mark_finished(f"rbcFoam stopped at t = {outcome.time_s}: {outcome.reason}")
         print(f"{case}: stopped at t = {outcome.time_s:.6g} s on mesh quality ({outcome.reason}); everything "
               "computed is kept")
         return
@@ -270,14 +218,13 @@ def _run_cells(case: Path, scene: dict, marker: Path) -> None:
 
 
 def run_case(case: Path, restart: bool = False) -> None:
-    if not (case / "scene.yaml").is_file():
-        raise FoamrbcError(f"{case} is not a foamrbc case (no scene.yaml); make one with `foamrbc make-case`")
-    scene = load_scene(case / "scene.yaml")
+    rbc = RbcCase(case).require()
+    scene = rbc.scene
     if restart:
-        _discard_results(case)
-    marker = _state_dir(case) / FINISHED
-    if marker.exists():
-        print(f"{case}: already finished ({marker.read_text().strip()}); use --restart to run it again")
+        rbc.discard_results()
+    done = rbc.finished()
+    if done is not None:
+        print(f"{case}: already finished ({done}); use --restart to run it again")
         return
 
     if not needs_mesh(scene):
@@ -286,7 +233,7 @@ def run_case(case: Path, restart: bool = False) -> None:
         from ..chemistry.kinetics_scene import run_kinetics_case
 
         summary = run_kinetics_case(case, scene["kinetics"])
-        marker.write_text("kinetics\n")
+        rbc.mark_finished("kinetics")
         print(f"{case}: P50 = {summary['p50_mmHg']:.3f} mmHg, Hill n = {summary['hill_n_at_p50']:.3f}, "
               f"on-rate factor {summary['on_rate_factor']:.5f}; report {summary['report']}")
         return
@@ -297,7 +244,7 @@ def run_case(case: Path, restart: bool = False) -> None:
             "solved by rbcFoam only (cells.count >= 1)"
         )
     if application(scene) == "rbcFoam":
-        _run_cells(case, scene, marker)
+        _run_cells(rbc, scene)
         return
     _run_simple_foam(case, scene)
     res = plasma_resistance(case, scene)
@@ -305,5 +252,5 @@ def run_case(case: Path, restart: bool = False) -> None:
     if "poiseuille_resistance_Pa_s_m3" in res:
         line += f" (Poiseuille 8μL/(πR⁴): {res['poiseuille_resistance_Pa_s_m3']:.6g}, ratio " \
                 f"{res['resistance_Pa_s_m3'] / res['poiseuille_resistance_Pa_s_m3']:.5f})"
-    marker.write_text("simpleFoam\n")
+    rbc.mark_finished("simpleFoam")
     print(line)

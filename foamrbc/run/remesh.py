@@ -40,6 +40,7 @@ from scipy.spatial import cKDTree
 
 from ..scene import layout
 from ..case import is_camera, write_templates
+from ..case.rbc_case import RbcCase, RemeshRecord
 from ..errors import FoamrbcError
 from ..foam.fields import read_internal_field, write_vector_list
 from ..mesh.measure import PolyMesh, faces_between, read_points, read_polymesh, zone_points
@@ -48,8 +49,6 @@ from ..mesh.polymesh import write_wedge_polymesh
 from ..case.species import mechanism_for
 from .species_remap import DISSOLVED_O2, SpeciesRemap, remap_species, species_fields
 
-REMESH_LOG = Path("postProcessing") / "rbcFoam" / "remeshes.csv"
-_TIME = re.compile(r"^[0-9.eE+-]+$")
 
 
 def _meridian_chain(mesh: PolyMesh, points: np.ndarray, faces: np.ndarray) -> list[int]:
@@ -171,14 +170,6 @@ def _cell_centres(mesh: PolyMesh, points: np.ndarray) -> np.ndarray:
     return total / count[:, None]
 
 
-def _replace_internal_field(text: str, kind: str, values: np.ndarray) -> str:
-    rows = "\n".join("(" + " ".join(f"{v:.15g}" for v in row) + ")" if values.ndim > 1 else f"{row:.15g}"
-                     for row in values)
-    entry = f"internalField   nonuniform List<{kind}>\n{len(values)}\n(\n{rows}\n)\n;"
-    return re.sub(r"internalField\s+(uniform\s+[^;]*|nonuniform\s+List<\w+>\s*\d+\s*\(.*?\n\)\s*);",
-                  lambda _: entry, text, count=1, flags=re.S)
-
-
 def _remapped_species(scene: dict, now: Path, old: PolyMesh, points: np.ndarray,
                       new: PolyMesh) -> tuple[dict[str, str], SpeciesRemap]:
     """The text of each species field written at ``now`` and the fields remapped onto ``new``. The
@@ -198,21 +189,6 @@ def _remapped_species(scene: dict, now: Path, old: PolyMesh, points: np.ndarray,
     except ValueError as exc:  # a new cell the overlap cannot triangulate: nothing has been changed yet
         raise FoamrbcError(f"cannot remesh {now.parent} at t = {now.name}: mapping the species failed: {exc}; "
                            "everything computed so far is kept") from exc
-
-
-def _count_in_balance(now: Path, change_mol: float) -> None:
-    """Add the O2 the remap brought into the window (the plasma a refit window gained or lost, full
-    revolution) to the run's starting content in ``now/uniform/speciesBalance``, so that rbcFoam's
-    run balance (content - start - wall inflow + outflow) stays a residual of the transport."""
-    path = now / "uniform" / "speciesBalance"
-    if not path.is_file():
-        return
-    text = path.read_text()
-    m = re.search(r"(\binitialContent\s+)([-+0-9.eE]+)(\s*;)", text)
-    if m is None:
-        raise FoamrbcError(f"{path}: no initialContent entry; the O2 balance cannot be carried over the remesh")
-    value = float(m.group(2)) + change_mol
-    path.write_text(text[:m.start()] + f"{m.group(1)}{value!r}{m.group(3)}" + text[m.end():])
 
 
 def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
@@ -274,18 +250,18 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
         pick = old_pts[cKDTree(points[old_pts]).query(new.points[new_pts])[1]]
         reference_new[new_pts] = reference_old[pick] + (new.points[new_pts] - points[pick])
 
-    n_done = sum(1 for _ in (case / "history").glob("remesh-*")) if (case / "history").is_dir() else 0
-    archive = case / "history" / f"remesh-{n_done + 1}"
+    rbc = RbcCase(case)
+    archive = rbc.next_remesh_archive()
     archive.mkdir(parents=True)
     for part in ("constant", "system", "0"):  # a case of its own: mesh, reference, properties, BCs
         shutil.copytree(case / part, archive / part)
-    for t in sorted((p for p in case.iterdir() if p.is_dir() and _TIME.match(p.name)), key=lambda p: float(p.name)):
-        if t.name == "0":
+    for t, directory in rbc.times():
+        if directory.name == "0":
             continue
-        if float(t.name) < float(time_name):
-            shutil.move(str(t), archive / t.name)
-        elif t.name == time_name:
-            shutil.copytree(t, archive / t.name)
+        if t < float(time_name):
+            shutil.move(str(directory), archive / directory.name)
+        elif directory.name == time_name:
+            shutil.copytree(directory, archive / directory.name)
 
     shutil.rmtree(case / "constant" / "polyMesh")
     shutil.move(str(staging / "polyMesh"), case / "constant" / "polyMesh")
@@ -295,12 +271,14 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
     for entry in list(now.iterdir()):
         if entry.name != "uniform":
             shutil.rmtree(entry) if entry.is_dir() else entry.unlink()
-    (now / "U").write_text(_replace_internal_field((case / "0" / "U").read_text(), "vector", fields["U"][nearest]))
-    (now / "p").write_text(_replace_internal_field((case / "0" / "p").read_text(), "scalar", fields["p"][nearest]))
+    for name in ("U", "p"):  # the new mesh's boundary conditions, the old fields' values
+        shutil.copyfile(case / "0" / name, now / name)
+        rbc.set_internal_field(now / name, fields[name][nearest])
     for name, text in species_files.items():
-        (now / name).write_text(_replace_internal_field(text, "scalar", species.values[name]))
+        (now / name).write_text(text)
+        rbc.set_internal_field(now / name, species.values[name])
     if species is not None:
-        _count_in_balance(now, species.content_change * 360.0 / mesh_cfg["wedge_angle_deg"])
+        rbc.add_to_species_balance(now, species.content_change * 360.0 / mesh_cfg["wedge_angle_deg"])
 
     summary = {"time_s": float(time_name), "cells_before": len(old_centres), "cells_after": len(new_centres),
                "seconds": round(time.perf_counter() - started, 2), "archive": str(archive.relative_to(case)),
@@ -308,16 +286,10 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
     if species is not None:
         summary.update(species_max_rescale=species.max_rescale, species_uncovered_cells=species.uncovered_cells,
                        plasma_o2_change_mol=species.content_change * 360.0 / mesh_cfg["wedge_angle_deg"])
-    log = case / REMESH_LOG
-    log.parent.mkdir(parents=True, exist_ok=True)
-    if not log.exists():
-        log.write_text("time_s,cells_before,cells_after,seconds,archive,resampled,reason\n")
-    with open(log, "a") as f:
-        f.write(f"{summary['time_s']:.12g},{summary['cells_before']},{summary['cells_after']},"
-                f"{summary['seconds']},{summary['archive']},{int(resampled)},\"{reason}\"\n")
+    rbc.record_remesh(RemeshRecord(summary["time_s"], summary["cells_before"], summary["cells_after"],
+                                   summary["seconds"], summary["archive"], resampled, reason))
     return summary
 
 
 def remesh_count(case: Path) -> int:
-    log = Path(case) / REMESH_LOG
-    return max(0, len(log.read_text().splitlines()) - 1) if log.is_file() else 0
+    return RbcCase(case).remesh_count()

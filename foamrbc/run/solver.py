@@ -19,11 +19,9 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from ..case.rbc_case import RbcCase
 from ..errors import FoamrbcError, OpenFOAMError
 
-STEPS_CSV = Path("postProcessing") / "rbcFoam" / "steps.csv"
-STATUS = Path("postProcessing") / "rbcFoam" / "status"
-_STATUS_ENTRY = re.compile(r'^\s*(\w+)\s+("(?:[^"]*)"|[^;]*);', re.M)
 _TIME_LINE = re.compile(r"^Time = ([0-9.eE+-]+)")
 
 
@@ -39,6 +37,39 @@ _CRASHES = {"Foam::sigFpe::sigHandler": "a floating-point exception (FOAM_SIGFPE
             "Foam::sigSegv::sigHandler": "a segmentation fault"}
 
 
+class RunProgress:
+    """How far a run is, as the fraction of its way to whichever end comes first: ``time.end_s``,
+    or, in the camera frame, the capillary's end (the run stops when the window's outlet reaches
+    it; the cells' mean position travels the same distance)."""
+
+    def __init__(self, scene: dict):
+        from ..case.make import is_camera
+        from ..scene import layout
+
+        self.end_time = scene["time"]["end_s"]
+        self.n_cells = scene["cells"]["count"]
+        self.distance = None
+        if is_camera(scene) and self.n_cells:
+            centres = layout.cell_centres(scene)
+            self.start_x = sum(centres) / len(centres)
+            self.distance = scene["capillary"]["end_um"] * layout.UM - layout.window(scene).x_max
+
+    def travelled(self, step: dict) -> float:
+        return sum(step[f"centroid_x_m_{k}"] for k in range(self.n_cells)) / self.n_cells - self.start_x
+
+    def fraction(self, step: dict) -> float:
+        by_time = step["time_s"] / self.end_time
+        if self.distance is None or self.distance <= 0:
+            return min(1.0, by_time)
+        return min(1.0, max(by_time, self.travelled(step) / self.distance))
+
+    def describe(self, step: dict) -> str:
+        text = f"t = {step['time_s']:.4g}/{self.end_time:.4g} s"
+        if self.distance is not None and self.distance > 0:
+            text += f", {1e6 * self.travelled(step):.1f}/{1e6 * self.distance:.1f} um to the capillary's end"
+        return text
+
+
 def outcome_without_status(log_text: str, log: str) -> SolverOutcome:
     """What to say of an rbcFoam that wrote no status: a crash its log names, or a kill."""
     for handler, what in _CRASHES.items():
@@ -48,38 +79,14 @@ def outcome_without_status(log_text: str, log: str) -> SolverOutcome:
 
 
 def read_status(case: Path) -> SolverOutcome | None:
-    path = case / STATUS
-    if not path.is_file():
-        return None
-    entries = {k: v.strip('"') for k, v in _STATUS_ENTRY.findall(path.read_text())}
-    return SolverOutcome(entries.get("state", "unknown"), float(entries.get("time", "nan")),
-                         entries.get("reason", ""))
-
-
-def last_step(case: Path) -> dict[str, float] | None:
-    """The last complete line of steps.csv as a dict (None before the first step)."""
-    path = case / STEPS_CSV
-    if not path.is_file():
-        return None
-    lines = path.read_text().splitlines()
-    if len(lines) < 2:
-        return None
-    header = lines[0].split(",")
-    values = lines[-1].split(",")
-    if len(values) != len(header):  # a line being written
-        if len(lines) < 3:
-            return None
-        values = lines[-2].split(",")
-    return dict(zip(header, map(float, values)))
+    status = RbcCase(case).status()
+    return None if status is None else SolverOutcome(status.state, status.time_s, status.reason)
 
 
 def _sync_results(case: Path) -> None:
     from ..post.results import sync_from_steps_csv
 
     sync_from_steps_csv(case)
-
-
-_TIME_PRECISION = re.compile(r"^(timePrecision\s+)(\d+)(\s*;)", re.M)
 
 
 def match_time_precision(case: Path) -> int | None:
@@ -89,19 +96,14 @@ def match_time_precision(case: Path) -> int | None:
     template's 12; OpenFOAM raises its precision on a restart to find such a directory, but on
     one of capillary-1's restarts (OpenFOAM v1912) it did not, and the run stopped on "cannot
     find file .../1.14469534187/p". Returns the precision set, or None if none was needed."""
-    from ..post.case_mesh import time_dirs
-
-    control = case / "system" / "controlDict"
-    times = time_dirs(case)
-    if not times or not control.is_file():
+    rbc = RbcCase(case)
+    latest = rbc.latest_time()
+    if latest is None or not (rbc.path / "system" / "controlDict").is_file():
         return None
-    latest = times[-1][1].name
-    needed = next(p for p in range(1, 18) if f"{float(latest):.{p}g}" == latest or p == 17)
-    text = control.read_text()
-    m = _TIME_PRECISION.search(text)
-    if m is None or int(m.group(2)) >= needed:
+    needed = next(p for p in range(1, 18) if f"{float(latest.name):.{p}g}" == latest.name or p == 17)
+    if rbc.time_precision() >= needed:
         return None
-    control.write_text(text[:m.start()] + f"{m.group(1)}{needed}{m.group(3)}" + text[m.end():])
+    rbc.set_time_precision(needed)
     return needed
 
 
@@ -111,15 +113,15 @@ def run_rbcfoam(case: Path, scene: dict, sync_interval_s: float = 2.0) -> Solver
     from ..foam.build import built_env
 
     build(progress=lambda msg: print(f"[build] {msg}"))
-    (case / STATUS).unlink(missing_ok=True)
-    end_time = scene["time"]["end_s"]
+    rbc = RbcCase(case)
+    rbc.clear_status()
     n_cells = scene["cells"]["count"]
-
-    resumed = last_step(case)  # a resumed or remeshed run starts where the last one stopped
+    progress = RunProgress(scene)
+    resumed = rbc.last_step()  # a resumed or remeshed run starts where the last one stopped
     match_time_precision(case)
-    bar = tqdm(total=end_time, initial=resumed["time_s"] if resumed else 0.0, desc="rbcFoam", unit=" s(sim)", file=sys.stderr, dynamic_ncols=True,
-               mininterval=1.0 if sys.stderr.isatty() else 30.0,
-               bar_format="{l_bar}{bar}| t = {n:.4g}/{total:.4g} s [{elapsed}<{remaining}] {postfix}")
+    bar = tqdm(total=1.0, initial=progress.fraction(resumed) if resumed else 0.0, desc="rbcFoam", file=sys.stderr,
+               dynamic_ncols=True, mininterval=1.0 if sys.stderr.isatty() else 30.0,
+               bar_format="{l_bar}{bar}| [{elapsed}<{remaining}] {postfix}")
     stop_sync = threading.Event()
 
     def keep_results_current() -> None:
@@ -131,22 +133,21 @@ def run_rbcfoam(case: Path, scene: dict, sync_interval_s: float = 2.0) -> Solver
                 return
 
     def on_line(line: str) -> None:
-        m = _TIME_LINE.match(line)
-        if m:
-            bar.update(max(0.0, float(m.group(1)) - bar.n))
-            step = last_step(case)
+        if _TIME_LINE.match(line):
+            step = rbc.last_step()
             if step and n_cells:
+                bar.update(max(0.0, progress.fraction(step) - bar.n))
                 xs = [step[f"centroid_x_m_{k}"] for k in range(n_cells)]
                 solved = ("flow frozen" if step.get("flow_frozen", 0) == 1
                           else f"{int(step['outer_iterations'])} outer")
-                bar.set_postfix_str(f"cells at {1e6 * sum(xs) / len(xs):.1f} um, "
+                bar.set_postfix_str(f"{progress.describe(step)}, cells at {1e6 * sum(xs) / len(xs):.1f} um, "
                                     f"dt {step['dt_s']:.2g} s, {solved}", refresh=False)
 
     syncer = threading.Thread(target=keep_results_current, daemon=True)
     syncer.start()
     started = time.time()
     try:
-        run_program("rbcFoam", case, env=built_env(), log_name=_next_log(case), on_line=on_line, check=False)
+        run_program("rbcFoam", case, env=built_env(), log_name=rbc.next_log_name(), on_line=on_line, check=False)
     finally:
         stop_sync.set()
         syncer.join()
@@ -154,29 +155,17 @@ def run_rbcfoam(case: Path, scene: dict, sync_interval_s: float = 2.0) -> Solver
         _sync_results(case)
     outcome = read_status(case)
     if outcome is None:
-        log_text = (case / _current_log(case)).read_text(errors="replace")
+        logs = rbc.logs()
+        if not logs:
+            raise FoamrbcError(f"no rbcFoam log in {case}")
+        log = str(logs[-1])
+        log_text = logs[-1].read_text(errors="replace")
         from ..foam import foam_fatal_message
 
         message = foam_fatal_message(log_text)
         if message:
-            raise OpenFOAMError("rbcFoam", message, str(case / _current_log(case)))
-        outcome = outcome_without_status(log_text, str(case / _current_log(case)))
+            raise OpenFOAMError("rbcFoam", message, log)
+        outcome = outcome_without_status(log_text, log)
     print(f"{case}: rbcFoam {outcome.state} at t = {outcome.time_s:.6g} s after "
           f"{time.time() - started:.0f} s: {outcome.reason}")
     return outcome
-
-
-def _logs(case: Path) -> list[Path]:
-    return sorted(case.glob("log.rbcFoam*"), key=lambda p: p.stat().st_mtime)
-
-
-def _next_log(case: Path) -> str:
-    n = len(_logs(case))
-    return "log.rbcFoam" if n == 0 else f"log.rbcFoam.{n}"
-
-
-def _current_log(case: Path) -> str:
-    logs = _logs(case)
-    if not logs:
-        raise FoamrbcError(f"no rbcFoam log in {case}")
-    return logs[-1].name

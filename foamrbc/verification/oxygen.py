@@ -19,13 +19,14 @@ checked against an independent finite-volume method-of-lines solution in
 from __future__ import annotations
 
 import math
-import re
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 from scipy.optimize import brentq
+
+from foamrbc.case.rbc_case import RbcCase
 
 UM = 1e-6
 
@@ -129,14 +130,6 @@ class DiffusionSphereCase:
     end_s: float
 
 
-def _replace_block(text: str, name: str, entries: dict) -> str:
-    body = "\n".join(f"    {k:<20}{v};" for k, v in entries.items())
-    new, n = re.subn(rf"\n{name}\s*\{{[^}}]*\}}", f"\n{name}\n{{\n{body}\n}}", text, count=1)
-    if n != 1:
-        raise ValueError(f"speciesProperties: no {name} block")
-    return new
-
-
 def make_diffusion_sphere_case(case, *, layers: int = 4, angular_cells: int = 16,
                                source_radius: float = 0.3 * UM, inner_radius: float = 1.0 * UM,
                                outer_radius: float = 1.2 * UM, far_radius: float = 3.0 * UM,
@@ -180,20 +173,16 @@ def make_diffusion_sphere_case(case, *, layers: int = 4, angular_cells: int = 16
                      "oxygen": {"initial_PO2_mmHg": initial_po2_mmHg, "alveolar_PO2_mmHg": far_po2_mmHg,
                                 "max_dt_s": species_max_dt_s}})
     write_species_files(scene, case)
-    props = case / "constant" / "speciesProperties"
-    text = props.read_text()
-    text = _replace_block(text, "diffusivity", {"plasma": repr(d_plasma), "membrane": repr(d_membrane),
-                                                "cytosol": repr(d_cytosol), "hemoglobin": repr(d_hemoglobin)})
-    init = {"PO2": repr(initial_po2_mmHg * MMHG_PA)}
+    props = RbcCase(case).dictionary("constant/speciesProperties")
+    props["diffusivity"] = {"plasma": d_plasma, "membrane": d_membrane, "cytosol": d_cytosol,
+                            "hemoglobin": d_hemoglobin}
+    init = {"PO2": initial_po2_mmHg * MMHG_PA}
     if hemoglobin_po2_mmHg is not None:
-        init["hemoglobinPO2"] = repr(hemoglobin_po2_mmHg * MMHG_PA)
-    text = _replace_block(text, "initialState", init)
-    text = _replace_block(text, "wall", {"patch": "outlet", "alveolarPO2": repr(far_po2_mmHg * MMHG_PA),
-                                         "barrierThickness": repr(barrier_thickness),
-                                         "barrierDiffusivity": repr(barrier_diffusivity),
-                                         "permeableStart": "-1" if permeable else "1",
-                                         "permeableEnd": "1" if permeable else "2"})
-    props.write_text(text)
+        init["hemoglobinPO2"] = hemoglobin_po2_mmHg * MMHG_PA
+    props["initialState"] = init
+    props["wall"] = {"patch": "outlet", "alveolarPO2": far_po2_mmHg * MMHG_PA, "barrierThickness": barrier_thickness,
+                     "barrierDiffusivity": barrier_diffusivity, "permeableStart": -1 if permeable else 1,
+                     "permeableEnd": 1 if permeable else 2}
     sphere = LayeredSphere((source_radius, inner_radius, outer_radius, far_radius),
                            (d_cytosol, d_membrane, d_plasma), barrier_diffusivity / barrier_thickness)
     return DiffusionSphereCase(case, sphere, initial_po2_mmHg * MMHG_PA, far_po2_mmHg * MMHG_PA, dt_s, end_s)
@@ -202,22 +191,13 @@ def make_diffusion_sphere_case(case, *, layers: int = 4, angular_cells: int = 16
 def scale_rate_constants(case, factor: float) -> None:
     """Multiply every rate constant of constant/hemoglobinKinetics by ``factor``: the same
     equilibrium (all ratios kept), reactions ``factor`` times faster (the fast-reaction limit)."""
-    path = Path(case) / "constant" / "hemoglobinKinetics"
-    text = path.read_text()
-    m = re.search(r"^(rateConstant\s+)(\d+)\(([^)]*)\);", text, flags=re.M)
-    if m is None:
-        raise ValueError(f"{path}: no rateConstant list")
-    values = [float(v) * factor for v in m.group(3).split()]
-    if len(values) != int(m.group(2)):
-        raise ValueError(f"{path}: rateConstant has {len(values)} entries, says {m.group(2)}")
-    new = f"{m.group(1)}{len(values)}({' '.join(repr(v) for v in values)});"
-    path.write_text(text[:m.start()] + new + text[m.end():])
+    kinetics = RbcCase(case).dictionary("constant/hemoglobinKinetics")
+    if "rateConstant" not in kinetics:
+        raise ValueError(f"{kinetics.path}: no rateConstant list")
+    kinetics["rateConstant"] = [float(v) * factor for v in kinetics["rateConstant"]]
 
 
 def read_steps(case) -> dict[str, np.ndarray]:
     """steps.csv as columns of floats."""
-    import csv
-
-    with open(Path(case) / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        rows = list(csv.DictReader(f))
+    rows = RbcCase(Path(case)).steps()
     return {k: np.array([float(r[k]) for r in rows]) for k in rows[0]}

@@ -22,7 +22,6 @@ which :func:`inflation_pressure` integrates and :func:`outer_radius` inverts.
 from __future__ import annotations
 
 import math
-import re
 import shutil
 import tempfile
 from dataclasses import dataclass, field
@@ -31,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from foamrbc.mesh.meridian import MeridianMesh
-from foamrbc.verification.controls import set_rbc_controls
+from foamrbc.case.rbc_case import RbcCase
 
 UM = 1e-6
 
@@ -208,18 +207,6 @@ def _template_scene(shear_modulus, yeoh_c, end_s, dt_s, max_dt_s):
                              "write_interval_s": end_s}})
 
 
-def _sub(path: Path, pattern: str, replacement: str, count: int = 1, flags=re.S) -> None:
-    text, n = re.subn(pattern, replacement, path.read_text(), count=count, flags=flags)
-    if n != count and count:
-        raise RuntimeError(f"{path.name}: pattern {pattern!r} not found")
-    path.write_text(text)
-
-
-def _set_entry(path: Path, key: str, value) -> None:
-    """Set ``key value;`` where the key starts a line (not where a comment mentions it)."""
-    _sub(path, rf"^([ \t]*){key}[ \t]+[^;\n]*;", rf"\g<1>{key:<19} {value};", flags=re.M)
-
-
 def make_shell_case(case, *, stretch: float | None = None, pressure: float | None = None, layers: int = 4,
                     angular_cells: int | None = None, shear_modulus: float = 56.5, yeoh_c: float = 56.5 / 30,
                     viscosity: float | dict = 1e-3, end_s: float = 0.01, dt_s: float = 1e-5,
@@ -288,36 +275,31 @@ def make_shell_case(case, *, stretch: float | None = None, pressure: float | Non
     summary = write_wedge_polymesh(mesh, case / "constant" / "polyMesh")
 
     # loads: p = P on the source sphere, 0 on the far sphere; u from the face flux on both
-    p_file, u_file = case / "0" / "p", case / "0" / "U"
-    _sub(p_file, r"//[^\n]*\n", "// pressure [Pa]: the load P on the source sphere (inlet), 0 on the far sphere\n",
-         flags=0)
-    _sub(p_file, r"inlet\s*\{[^}]*\}", f"inlet   {{ type fixedValue; value uniform {pressure!r}; }}")
-    _sub(p_file, r"outlet\s*\{[^}]*\}", "outlet  { type fixedValue; value uniform 0; }")
-    _sub(u_file, r"[ \t]*//[^\n]*\n[ \t]*//[^\n]*\n", "", flags=0)  # the outlet's Poiseuille comment
+    rbc = RbcCase(case)
+    p_file, u_file = rbc.dictionary("0/p"), rbc.dictionary("0/U")
+    p_file["boundaryField", "inlet"] = {"type": "fixedValue", "value": float(pressure)}
+    p_file["boundaryField", "outlet"] = {"type": "fixedValue", "value": 0.0}
     for patch in ("inlet", "outlet"):
-        _sub(u_file, rf"{patch}\s*\{{[^}}]*\}}",
-             f"{patch:<7} {{ type pressureInletVelocity; value uniform (0 0 0); }}")
+        u_file["boundaryField", patch] = {"type": "pressureInletVelocity", "value": [0.0, 0.0, 0.0]}
     with open(case / "constant" / "membraneProperties", "a") as f:
         f.write("\n// inflation test: the source and far spheres stay where they are\n"
                 "meshMotion { fixedPatches (inlet outlet); }\n")
+    transport = rbc.dictionary("constant/transportProperties")
     for zone in ("plasma", "cytosol", "membrane"):
-        _sub(case / "constant" / "transportProperties", rf"{zone}(\s*)\{{\s*mu [^;]+;",
-             rf"{zone}\1{{ mu {float(mu[zone])!r};")
-    control = case / "system" / "controlDict"
+        transport["zones", zone, "mu"] = float(mu[zone])
+    control = rbc.control_dict
     for key, value in (("writeControl", "timeStep"), ("writeInterval", 1), ("purgeWrite", 2),
                        ("growBelowIterations", 30)):
-        _set_entry(control, key, value)
-    fv = case / "system" / "fvSolution"
-    _sub(fv, r"(\nRBC\s*\{)", r"\1\n    conserveVolume      no;   // the shell's enclosed volume must change")
+        control[key] = value
     residual = tolerance if residual_tolerance is None else residual_tolerance
-    for key, value in (("nOuterCorrectors", 40), ("outerTolerance", repr(tolerance)),
-                       ("residualTolerance", repr(residual)), ("velocityScale", f"{velocity_scale:.6g}")):
-        _set_entry(fv, key, value)
+    # the shell's enclosed volume must change
+    rbc.set_rbc_controls({"conserveVolume": False, "nOuterCorrectors": 40, "outerTolerance": float(tolerance),
+                          "residualTolerance": float(residual), "velocityScale": float(f"{velocity_scale:.6g}")})
     # The plain outer iteration: judged by the velocity change alone (the residuals have a floor
     # here), the Anderson-accelerated one lets the shell's rigid translation, a mode nothing
     # elastic holds, wander: at 30 % its centre moved 18.6 nm in 30 ms against 0.03 nm (the
     # radius itself was as good, 0.25 % against 0.37 % from exact)
-    set_rbc_controls(case, {"elasticViscosityFactor": repr(float(elastic_viscosity_factor)), "andersonDepth": 0})
+    rbc.set_rbc_controls({"elasticViscosityFactor": float(elastic_viscosity_factor), "andersonDepth": 0})
 
     return ShellCase(case=case, pressure_Pa=float(pressure), exact_outer_radius_m=exact, layers=layers,
                      angular_cells=mesh.info["structured"][1], n_cells=summary["n_cells"],
@@ -354,10 +336,7 @@ def _interface_points(mesh, zone_a: str, zone_b: str) -> np.ndarray:
 
 
 def time_directories(case) -> list[Path]:
-    case = Path(case)
-    dirs = [p for p in case.iterdir()
-            if p.is_dir() and re.fullmatch(r"[0-9.eE+-]+", p.name) and (p / "U").is_file()]
-    return sorted(dirs, key=lambda p: float(p.name))
+    return [d for _, d in RbcCase(case).times() if (d / "U").is_file()]
 
 
 def measure_shell(case, time: str | None = None) -> ShellShape:
@@ -389,10 +368,7 @@ def measure_shell(case, time: str | None = None) -> ShellShape:
 
 def read_steps(case) -> list[dict]:
     """rbcFoam's per-step record (postProcessing/rbcFoam/steps.csv) as floats."""
-    import csv
-
-    with open(Path(case) / "postProcessing" / "rbcFoam" / "steps.csv") as f:
-        return [{k: float(v) for k, v in row.items()} for row in csv.DictReader(f)]
+    return RbcCase(case).steps()
 
 
 def run_shell_case(shell: ShellCase, env=None) -> dict:
@@ -414,8 +390,9 @@ def run_shell_case(shell: ShellCase, env=None) -> dict:
     started = time.perf_counter()
     run_program("rbcFoam", shell.case, env=env or built_env(), check=False)
     wall = time.perf_counter() - started
-    status = (shell.case / "postProcessing" / "rbcFoam" / "status").read_text()
-    state = re.search(r"state\s+(\w+);", status).group(1)
+    status = RbcCase(shell.case).status()
+    if status is None:
+        raise RuntimeError(f"rbcFoam wrote no status; see {shell.case / 'log.rbcFoam'}")
     shape = measure_shell(shell.case)
     steps = read_steps(shell.case)
     exact = shell.exact_outer_radius_m
@@ -433,8 +410,8 @@ def run_shell_case(shell: ShellCase, env=None) -> dict:
 
     log = (shell.case / "log.rbcFoam").read_text(errors="replace")
     return {
-        "state": state,
-        "reason": re.search(r'reason\s+"([^"]*)"', status).group(1),
+        "state": status.state,
+        "reason": status.reason,
         "time_s": float(shape.time),
         "shape": shape,
         "steps": steps,

@@ -13,7 +13,6 @@ whether the elastic force and the pressure gradient are discretized consistently
 
 from __future__ import annotations
 
-import re
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
@@ -30,6 +29,7 @@ from foamrbc.mesh.measure import read_polymesh, zone_points
 from foamrbc.mesh.meridian import mesh_meridian
 from foamrbc.mesh.polymesh import write_wedge_polymesh
 from foamrbc.scene import resolve
+from foamrbc.case.rbc_case import RbcCase
 from foamrbc.verification.controls import set_rbc_controls
 
 UM = 1e-6
@@ -96,8 +96,7 @@ def write_prestressed_sphere(case: Path, *, radius: float = 2 * UM, stretch: flo
                          size=size, membrane_layers=membrane_layers, membrane_cells_along=cells_along)
     shutil.rmtree(case / "constant" / "polyMesh")
     write_wedge_polymesh(mesh, case / "constant" / "polyMesh")
-    u_file = case / "0" / "U"
-    u_file.write_text(re.sub(r"outlet\s*\{[^}]*\}", "outlet { type noSlip; }", u_file.read_text(), flags=re.S))
+    RbcCase(case).dictionary("0/U")["boundaryField", "outlet"] = {"type": "noSlip"}
 
     poly = read_polymesh(case / "constant" / "polyMesh")
     membrane_cells = poly.cell_zones["membrane_0"]
@@ -137,11 +136,10 @@ class AtRest:
 
 def measure_at_rest(sphere: PrestressedSphere) -> AtRest:
     case = sphere.case
-    times = [p for p in case.iterdir()
-             if p.is_dir() and re.fullmatch(r"[0-9.eE+-]+", p.name) and float(p.name) > 0]
+    times = [d for t, d in RbcCase(case).times() if t > 0]
     if not times:
         raise RuntimeError(f"rbcFoam wrote no step; see {case / 'log.rbcFoam'}")
-    last = max(times, key=lambda p: float(p.name))
+    last = times[-1]
     run_program("postProcess", case, ["-func", "writeCellCentres", "-time", last.name], env=built_env())
     centres = read_internal_field(last / "C")
     p = read_internal_field(last / "p", n_cells=len(centres))
