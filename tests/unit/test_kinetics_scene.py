@@ -23,7 +23,7 @@ from foamrbc.chemistry.mwc_equilibrium import equilibrium_hemoglobin_molm3
 from foamrbc.chemistry.scipy_model import MassActionModel
 from foamrbc.errors import SceneError
 
-REPO = Path(__file__).resolve().parents[1]
+REPO = Path(__file__).resolve().parents[2]
 
 
 def test_defaults_validate_to_themselves():

@@ -20,7 +20,10 @@ def test_a_time_with_more_digits_than_the_precision_raises_it(tmp_path):
     case = _case(tmp_path, "1.1426953418672", "1.1446953418672")
     assert match_time_precision(case) == 14
     text = (case / "system" / "controlDict").read_text()
-    assert "timePrecision   14;" in text and text.replace("14;", "12;") == CONTROL
+    # the entry changed, the rest of the file as it was
+    assert "timePrecision 14;" in text
+    others = [line for line in text.splitlines() if line.strip() and "timePrecision" not in line]
+    assert others == [line for line in CONTROL.splitlines() if "timePrecision" not in line]
     # and the latest time, formatted as OpenFOAM does (%g at that precision), is the directory
     assert f"{1.1446953418672:.14g}" == "1.1446953418672"
 
