@@ -101,9 +101,9 @@ def main() -> int:
         foamrbc = [sys.executable, "-m", "foamrbc.cli"]
         subprocess.run([*foamrbc, "make-case", "smoke", "-o", str(case)], check=True, stdout=subprocess.DEVNULL)
         subprocess.run([*foamrbc, "run", str(case)], check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    times = sorted((p for p in case.iterdir() if p.is_dir() and p.name.replace(".", "").replace("e-", "").isdigit()
-                    and float(p.name) > 0), key=lambda p: float(p.name))
-    latest = times[-1]
+    from foamrbc.case.rbc_case import RbcCase
+
+    latest = RbcCase(case).latest_time()
     files = [("controlDict", case / "system" / "controlDict", "timePrecision"),
              ("fvSolution", case / "system" / "fvSolution", "RBC")]
     camera = case / "constant" / "cameraProperties"

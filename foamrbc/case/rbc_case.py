@@ -232,6 +232,18 @@ class RbcCase:
             f.write(f"{record.time_s:.12g},{record.cells_before},{record.cells_after},{record.seconds},"
                     f"{record.archive},{int(record.resampled)},\"{record.reason}\"\n")
 
+    def surface_field_value(self, function: str) -> list[tuple[float, float]]:
+        """(time, value) rows of a surfaceFieldValue function object's record, across restarts."""
+        rows: dict[float, float] = {}
+        records = (self.path / "postProcessing" / function).glob("*/surfaceFieldValue.dat")
+        for dat in sorted(records, key=lambda p: float(p.parent.name)):
+            for line in dat.read_text().splitlines():
+                if line.startswith("#") or not line.strip():
+                    continue
+                t, v = line.split()[:2]
+                rows[float(t)] = float(v)
+        return sorted(rows.items())
+
     def logs(self, program: str = "rbcFoam") -> list[Path]:
         """The program's logs, oldest first (``log.rbcFoam``, ``log.rbcFoam.1``, ...)."""
         return sorted(self.path.glob(f"log.{program}*"), key=lambda p: p.stat().st_mtime)

@@ -45,7 +45,6 @@ from .membrane_profile import outer_membrane_profiles
 from .reader import ProfileSet, Results, load
 from .results import results_path, sync_from_steps_csv
 from .schema import RESULTS_FILE
-from ..case.steps import steps_csv_path
 
 #: renders per case when no positions are asked for
 DEFAULT_RENDER_TIMES = 3
@@ -68,7 +67,7 @@ def case_results(case: Path) -> Results:
     """The case's results, up to date with its steps.csv; a clear refusal when there are none."""
     if not case.is_dir():
         raise FoamrbcError(f"{case}: no such case directory")
-    has_csv, has_h5 = steps_csv_path(case).is_file(), results_path(case).is_file()
+    has_csv, has_h5 = RbcCase(case).steps_csv.is_file(), results_path(case).is_file()
     if not (has_csv or has_h5):
         raise FoamrbcError(f"{case}: no results to report (neither {RESULTS_FILE} nor "
                            f"postProcessing/rbcFoam/steps.csv); run it first with `foamrbc run {case}`")

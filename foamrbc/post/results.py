@@ -326,10 +326,7 @@ def _scene_yaml(case_dir: Path, scene: dict | None) -> str:
         from ..scene import dump_scene
 
         return dump_scene(scene)
-    path = case_dir / "scene.yaml"
-    if not path.is_file():
-        raise FoamrbcError(f"{case_dir} is not a foamrbc case (no scene.yaml); make one with `foamrbc make-case`")
-    return path.read_text()
+    return RbcCase(case_dir).require().scene_file.read_text()
 
 
 # -- bringing results.h5 up to date with what the solver wrote -----------------------

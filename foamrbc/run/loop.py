@@ -27,23 +27,11 @@ from ..case import application, needs_mesh
 from ..case.rbc_case import RbcCase
 from ..errors import FoamrbcError, MissingPhysicsError
 
-def read_surface_field_value(case: Path, function: str) -> list[tuple[float, float]]:
-    """(time, value) rows of a surfaceFieldValue function object, across restarts."""
-    rows: dict[float, float] = {}
-    for dat in sorted((case / "postProcessing" / function).glob("*/surfaceFieldValue.dat"),
-                      key=lambda p: float(p.parent.name)):
-        for line in dat.read_text().splitlines():
-            if line.startswith("#") or not line.strip():
-                continue
-            t, v = line.split()[:2]
-            rows[float(t)] = float(v)
-    return sorted(rows.items())
-
-
 def plasma_resistance(case: Path, scene: dict) -> dict:
     """Δp/Q of the solved window and the plasma-only Poiseuille value for a constant radius."""
-    p_in = read_surface_field_value(case, "inletPressure")
-    p_out = read_surface_field_value(case, "outletPressure")
+    rbc = RbcCase(case)
+    p_in = rbc.surface_field_value("inletPressure")
+    p_out = rbc.surface_field_value("outletPressure")
     if not p_in or not p_out:
         raise FoamrbcError(f"no pressure records in {case / 'postProcessing'}; did the solver run?")
     rho = scene["fluid"]["density_kg_m3"]
@@ -72,10 +60,8 @@ def _run_simple_foam(case: Path, scene: dict) -> None:
         if m:
             bar.set_postfix_str(f"Ux residual {float(m.group(1)):.2e}", refresh=False)
 
-    n_before = len(list((case).glob("log.simpleFoam*")))
     try:
-        run_program("simpleFoam", case, log_name=f"log.simpleFoam{'.' + str(n_before) if n_before else ''}",
-                    on_line=on_line)
+        run_program("simpleFoam", case, log_name=RbcCase(case).next_log_name("simpleFoam"), on_line=on_line)
     finally:
         bar.close()
 

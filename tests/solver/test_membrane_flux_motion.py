@@ -13,7 +13,6 @@ they do not, and it does not.
 
 from __future__ import annotations
 
-import re
 import shutil
 
 import numpy as np
@@ -57,8 +56,7 @@ def cases(tmp_path_factory):
 
 
 def _times(case):
-    return sorted((p for p in case.iterdir() if re.fullmatch(r"[0-9.e+-]+", p.name)),
-                  key=lambda p: float(p.name))
+    return [d for _, d in RbcCase(case).times()]
 
 
 def _swept_volumes(mesh, faces, before, after):

@@ -21,6 +21,7 @@ from foamrbc.foam import run_program
 from foamrbc.foam.fields import read_internal_field
 from foamrbc.run import plasma_resistance, run_case
 from foamrbc.scene import load_scene
+from foamrbc.case.rbc_case import RbcCase
 
 pytestmark = [pytest.mark.openfoam,
               pytest.mark.skipif(shutil.which("simpleFoam") is None, reason="OpenFOAM not installed")]
@@ -36,8 +37,7 @@ def solved_case(tmp_path_factory):
 
 
 def latest_time(case):
-    return max((p for p in case.iterdir() if p.name.replace(".", "").isdigit() and p.name != "0"),
-               key=lambda p: float(p.name))
+    return RbcCase(case).latest_time()
 
 
 def test_pressure_drop_matches_poiseuille(solved_case):

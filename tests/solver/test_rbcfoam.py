@@ -59,8 +59,7 @@ def _membrane_cell_volume_ratios(case, time_s: str):
 
     mesh = read_polymesh(case / "constant" / "polyMesh")
     before = cell_volumes(mesh)
-    time_dir = max((p for p in case.iterdir() if re.fullmatch(r"[0-9.e+-]+", p.name) and p.name != "0"),
-                   key=lambda p: float(p.name))
+    time_dir = RbcCase(case).latest_time()
     assert float(time_dir.name) == pytest.approx(float(time_s))
     mesh.points = read_points(time_dir / "polyMesh" / "points")
     cells = mesh.cell_zones["membrane_0"]

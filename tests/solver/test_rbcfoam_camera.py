@@ -49,8 +49,7 @@ def _rows(case: Path) -> list[dict[str, float]]:
 
 
 def _times(case: Path) -> list[Path]:
-    return sorted((p for p in case.iterdir() if p.is_dir() and re.fullmatch(r"[0-9.e+-]+", p.name)
-                   and float(p.name) > 0), key=lambda p: float(p.name))
+    return [d for t, d in RbcCase(case).times() if t > 0]
 
 
 def _patch_points(mesh, name: str) -> np.ndarray:

@@ -29,6 +29,7 @@ from foamrbc.foam.fields import read_internal_field
 from foamrbc.mesh.measure import cell_volumes, faces_between, read_points, read_polymesh
 from foamrbc.scene import load_scene, resolve
 from foamrbc.case.species import mechanism_for
+from foamrbc.case.rbc_case import RbcCase
 from foamrbc.verification.oxygen import (
     LayeredSphere,
     make_diffusion_sphere_case,
@@ -169,7 +170,7 @@ def test_uniform_species_stay_uniform_on_the_moving_mesh(tmp_path):
 
     mesh = read_polymesh(case / "constant" / "polyMesh")
     v0 = cell_volumes(mesh)
-    last = max((d for d in case.iterdir() if (d / "H0_T").is_file()), key=lambda d: float(d.name))
+    last = [d for _, d in RbcCase(case).times() if (d / "H0_T").is_file()][-1]
     assert float(last.name) == pytest.approx(4 * step)
     mesh.points = read_points(last / "polyMesh" / "points")
     v = cell_volumes(mesh)

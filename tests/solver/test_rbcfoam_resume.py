@@ -66,7 +66,7 @@ def test_killed_run_resumes_to_the_same_series(tmp_path):
     assert main(["run", str(whole)]) == 0
     # the final state is written even where the end time is not a whole number of write
     # intervals in floating point (6e-4 / 1e-4 = 5.999...)
-    written = [float(p.name) for p in whole.iterdir() if p.is_dir() and p.name[0].isdigit()]
+    written = [t for t, _ in RbcCase(whole).times()]
     assert max(written) == pytest.approx(STEPS * 1e-4)
 
     cut = _smoke_case(tmp_path / "cut")
@@ -105,8 +105,7 @@ def test_killed_species_run_resumes_to_the_same_species_series(tmp_path):
 def test_a_time_cut_short_is_set_aside_not_restarted_from(tmp_path):
     case = _smoke_case(tmp_path / "case")
     assert main(["run", str(case)]) == 0
-    last = max((p for p in case.iterdir() if p.is_dir() and p.name[0].isdigit() and p.name != "0"),
-               key=lambda p: float(p.name))
+    last = RbcCase(case).latest_time()
     u = last / "U"
     u.write_text(u.read_text()[: len(u.read_text()) // 2])  # what a kill during the write leaves
     assert set_aside_incomplete_times(case) == [last.name]
@@ -118,8 +117,7 @@ def test_a_time_whose_species_were_cut_short_is_set_aside(tmp_path):
     # missing); restarting there would start that species afresh from the initial state
     case = _smoke_case(tmp_path / "case", species=True)
     assert main(["run", str(case)]) == 0
-    times = sorted((p for p in case.iterdir() if p.is_dir() and p.name[0].isdigit() and p.name != "0"),
-                   key=lambda p: float(p.name))
+    times = [d for t, d in RbcCase(case).times() if t > 0]
     field = times[-1] / "H4_R"
     field.write_text(field.read_text()[: len(field.read_text()) // 2])
     (times[-2] / "a").unlink()

@@ -138,8 +138,7 @@ def _fluid_membrane_poiseuille_error(root, size_um: float) -> float:
     make_case(scene, case, progress=lambda *_: None)
     run_program("rbcFoam", case, env=built_env())
     run_program("postProcess", case, ["-func", "writeCellCentres", "-latestTime"], env=built_env())
-    last = max((p for p in case.iterdir() if p.is_dir() and re.fullmatch(r"[0-9.e+-]+", p.name)),
-               key=lambda p: float(p.name))
+    last = RbcCase(case).latest_time()
     centres = read_internal_field(last / "C")
     u = read_internal_field(last / "U", n_cells=len(centres))
     radius = scene["capillary"]["radius_um"] * UM

@@ -99,7 +99,7 @@ def test_remesh_conserves_each_red_cells_o2_and_heme(species_run, tmp_path, monk
     case = tmp_path / "case"
     shutil.copytree(species_run, case)
     scene = load_scene(case / "scene.yaml")
-    time_name = max((p.name for p in case.iterdir() if p.name[0].isdigit()), key=float)
+    time_name = RbcCase(case).latest_time().name
     if resampled:
         # the mesher's first attempt fails, as on a membrane whose nodes bunched up: the remesh then
         # meshes around the evenly resampled band, whose cells are not the old ones

@@ -285,7 +285,7 @@ def raw_internal_field(path: Path) -> np.ndarray:
 
 
 def last_written(case: Path) -> Path:
-    return max((d for d in case.iterdir() if (d / "a").is_file()), key=lambda d: float(d.name))
+    return [d for _, d in RbcCase(case).times() if (d / "a").is_file()][-1]
 
 
 @pytest.mark.openfoam
