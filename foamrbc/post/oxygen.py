@@ -7,7 +7,7 @@ depend on the solver's derived ``SO2``/``PO2`` fields:
 * SO₂ of a cytosol cell = Σᵢ nᵢ hᵢ / (s Σᵢ hᵢ), hᵢ the hemoglobin species, nᵢ the O₂ each binds
   and s the sites per tetramer (the most any species binds, 4), as in the seed;
 * PO₂ = a/β, a the dissolved O₂ and β the mechanism's solubility (the one
-  :mod:`foamrbc.species_case` gives the solver);
+  :mod:`foamrbc.case.species` gives the solver);
 * the O₂ flux in the plasma, J = a (U − U_cell eₓ) − D_plasma ∇a: convection relative to the
   red cell the render is centred on, plus diffusion, with ∇a a least-squares gradient of the
   plasma cell values in the meridian plane.

@@ -5,7 +5,7 @@ What runs depends on the scene, and only what the scene needs runs:
 * a ``kinetics`` scene (no flow, no species): the hemoglobin kinetics engines;
 * an empty capillary (no cells): stock ``simpleFoam`` as a steady Stokes solve,
   then the plasma-only resistance Δp/Q against Poiseuille's 8μL/(πR⁴);
-* cells: ``rbcFoam`` (:mod:`foamrbc.rbcfoam_run`), which stops cleanly with its
+* cells: ``rbcFoam`` (:mod:`foamrbc.run.solver`), which stops cleanly with its
   reason (finished, mesh quality reached, diverged) and keeps what it computed.
 
 A case that finished is not re-run unless ``--restart`` is given; an

@@ -16,7 +16,7 @@ remesh:
    old point, shifted by the same displacement), and U, p as the initial guess of the next step
    (nearest old cell); in a species run, the species (dissolved O2 and the hemoglobin species) by
    overlap, conserving each zone's content of each species to round-off
-   (:mod:`foamrbc.species_remap`): each red cell keeps its O2, free and bound, and its heme, the
+   (:mod:`foamrbc.run.species_remap`): each red cell keeps its O2, free and bound, and its heme, the
    plasma its O2;
 3. copies the old constant/, system/, 0/ and the current time, and moves every earlier time
    directory, into ``history/remesh-N/`` (a case of its own: nothing computed is lost), makes the
@@ -25,12 +25,11 @@ remesh:
 A kill *during* a remesh (about a second) can leave the case half-converted; the archive then
 still holds the complete state before it.
 
-Each remesh is one line of ``postProcessing/rbcFoam/remeshes.csv``.
+Each remesh is one line of ``postProcessing/rbcFoam/remeshes.csv`` (:meth:`RbcCase.record_remesh`).
 """
 
 from __future__ import annotations
 
-import re
 import shutil
 import time
 from pathlib import Path
@@ -48,7 +47,6 @@ from ..mesh.meridian import MembraneContours, mesh_meridian
 from ..mesh.polymesh import write_wedge_polymesh
 from ..case.species import mechanism_for
 from .species_remap import DISSOLVED_O2, SpeciesRemap, remap_species, species_fields
-
 
 
 def _meridian_chain(mesh: PolyMesh, points: np.ndarray, faces: np.ndarray) -> list[int]:

@@ -1,4 +1,4 @@
-"""Remeshing a species run keeps its O2 and hemoglobin (foamrbc.remesh, foamrbc.species_remap).
+"""Remeshing a species run keeps its O2 and hemoglobin (foamrbc.run.remesh, foamrbc.run.species_remap).
 
 A remesh must carry each red cell's O2 (dissolved + bound to hemoglobin) and heme, and the
 plasma's O2, onto the new mesh. Here the totals are computed from the written fields and the

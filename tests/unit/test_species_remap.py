@@ -1,4 +1,4 @@
-"""Overlap remapping of cell fields between wedge meshes (foamrbc.mesh.overlap, foamrbc.species_remap),
+"""Overlap remapping of cell fields between wedge meshes (foamrbc.mesh.overlap, foamrbc.run.species_remap),
 on plain tubes whose answers are known; the remesh of a species run is in test_remesh_species.py."""
 
 from __future__ import annotations
