@@ -152,7 +152,7 @@ def make_diffusion_sphere_case(case, *, layers: int = 4, angular_cells: int = 16
     from foamrbc.scene import resolve
     from foamrbc.case.species import write_species_files
 
-    from .shell import _set_entry, make_shell_case, shell_mesh
+    from .shell import make_shell_case, shell_mesh
 
     case = Path(case)
     shell = make_shell_case(case, pressure=0.0, layers=layers, angular_cells=angular_cells, end_s=end_s,
@@ -162,9 +162,9 @@ def make_diffusion_sphere_case(case, *, layers: int = 4, angular_cells: int = 16
                       outer_radius=outer_radius, far_radius=far_radius)
     shutil.rmtree(case / "constant" / "polyMesh")
     write_wedge_polymesh(mesh, case / "constant" / "polyMesh")
-    control = case / "system" / "controlDict"
-    for key, value in (("adjustTimeStep", "no"), ("writeInterval", write_every), ("purgeWrite", 0)):
-        _set_entry(control, key, value)
+    control = RbcCase(case).control_dict
+    for key, value in (("adjustTimeStep", False), ("writeInterval", write_every), ("purgeWrite", 0)):
+        control[key] = value
 
     scene = resolve({"scene": "oxygen-sphere", "physics": {"species": True, "chemistry": chemistry, "frame": "ale"},
                      "capillary": {"radius_um": 3.0, "start_um": -10, "end_um": 10},
