@@ -47,29 +47,27 @@ def run_rbcfoam(case: Path) -> dict:
     started = time.perf_counter()
     run_program("rbcFoam", case, env=built_env(), check=False)
     wall = time.perf_counter() - started
-    status = (case / "postProcessing" / "rbcFoam" / "status").read_text()
-    rows = RbcCase(case).steps()
+    rbc = RbcCase(case)
+    status = rbc.status()
+    rows = rbc.steps()
     outer = sum(int(float(r["outer_iterations"])) for r in rows)
     last = rows[-1]
     return {"wall": wall, "steps": len(rows), "outer": outer, "time": float(last["time_s"]),
             "ld": float(last["aspect_ratio_0"]), "velocity": float(last["velocity_x_m_s_0"]),
-            "state": re.search(r"state\s+(\w+);", status).group(1)}
+            "state": status.state if status else "no status"}
 
 
 def simplefoam_iteration_cost(case: Path, iterations: int = 100) -> float:
     """Wall time of one simpleFoam iteration on the case's mesh (whole domain as plasma)."""
-    control = case / "system" / "controlDict"
-    text = control.read_text()
-    text = re.sub(r"application\s+\w+;", "application simpleFoam;", text)
-    text = re.sub(r"endTime\s+[^;]+;", f"endTime {iterations};", text)
-    text = re.sub(r"deltaT\s+[^;]+;", "deltaT 1;", text)
-    text = re.sub(r"writeInterval\s+[^;]+;", f"writeInterval {iterations};", text)
-    text = re.sub(r"adjustTimeStep\s+\w+;", "adjustTimeStep no;", text)
-    control.write_text(text)
-    p = case / "0" / "p"
-    p.write_text(p.read_text().replace("[1 -1 -2 0 0 0 0]", "[0 2 -2 0 0 0 0]"))
-    fv = case / "system" / "fvSolution"
-    fv.write_text(re.sub(r"residualControl\s*\{[^}]*\}", "residualControl { p 1e-30; U 1e-30; }", fv.read_text()))
+    rbc = RbcCase(case)
+    control = rbc.control_dict
+    for key, value in {"application": "simpleFoam", "endTime": iterations, "deltaT": 1,
+                       "writeInterval": iterations, "adjustTimeStep": False}.items():
+        control[key] = value
+    from foamlib import FoamFile
+
+    rbc.dictionary("0/p")["dimensions"] = FoamFile.DimensionSet(length=2, time=-2)  # simpleFoam's p/rho
+    rbc.fv_solution["SIMPLE", "residualControl"] = {"p": 1e-30, "U": 1e-30}
     started = time.perf_counter()
     run_program("simpleFoam", case, env=built_env())
     return (time.perf_counter() - started) / iterations

@@ -8,7 +8,6 @@ reference membrane) with its volume unchanged.
 
 from __future__ import annotations
 
-import re
 import shutil
 from dataclasses import dataclass
 from pathlib import Path
@@ -24,6 +23,7 @@ from foamrbc.mesh.polymesh import write_wedge_polymesh
 from foamrbc.scene import resolve
 from foamrbc.verification.controls import set_rbc_controls
 from foamrbc.foam.fields import write_vector_list
+from foamrbc.case.rbc_case import RbcCase
 
 UM = 1e-6
 
@@ -62,8 +62,7 @@ def write_stretched_cell(case: Path, *, stretch: float = 1.2, tube_radius: float
                          membrane_layers=membrane_layers)
     shutil.rmtree(case / "constant" / "polyMesh")
     write_wedge_polymesh(mesh, case / "constant" / "polyMesh")
-    u_file = case / "0" / "U"
-    u_file.write_text(re.sub(r"outlet\s*\{[^}]*\}", "outlet { type noSlip; }", u_file.read_text(), flags=re.S))
+    RbcCase(case).dictionary("0/U")["boundaryField", "outlet"] = {"type": "noSlip"}
 
     poly = read_polymesh(case / "constant" / "polyMesh")
     points = zone_points(poly, "membrane_0")

@@ -268,9 +268,7 @@ def test_camera_run_stopped_and_resumed_matches_an_uninterrupted_one(tmp_path):
 
     parts = tmp_path / "parts"
     make_case(_narrowing_scene(steps * dt, dt, 3 * dt), parts, progress=lambda *_: None)
-    control = parts / "system" / "controlDict"
-    text = control.read_text()
-    control.write_text(re.sub(r"^endTime\s+[^;]+;", f"endTime {3 * dt};", text, flags=re.M))
+    RbcCase(parts).control_dict["endTime"] = 3 * dt
     run_program("rbcFoam", parts, env=built_env())
     assert len(_rows(parts)) == 3
     control.write_text(text)

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import csv
 import os
-import re
 import shutil
 import signal
 import subprocess
@@ -158,7 +157,7 @@ def test_a_run_resumed_by_a_solver_with_other_columns_keeps_its_series(tmp_path)
     case = _smoke_case(tmp_path / "smoke")
     control = case / "system" / "controlDict"
     full = control.read_text()
-    control.write_text(re.sub(r"\nendTime\s+[^;]+;", "\nendTime 0.0003;", full))
+    RbcCase(case).control_dict["endTime"] = 0.0003
     assert main(["run", str(case)]) == 0
     steps_csv = case / "postProcessing" / "rbcFoam" / "steps.csv"
     header, *lines = steps_csv.read_text().splitlines()

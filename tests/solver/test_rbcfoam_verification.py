@@ -7,7 +7,6 @@ chosen meshes are in benchmarks/ and docs/validation/verification.md.
 from __future__ import annotations
 
 import math
-import re
 import shutil
 
 import numpy as np
@@ -78,10 +77,9 @@ def _steps(case):
 
 
 def _set_control(case, key, value):
-    path = case / "system" / "controlDict"
-    text, n = re.subn(rf"^{key}\s+[^;]+;", f"{key} {value};", path.read_text(), flags=re.M)
-    assert n == 1, key
-    path.write_text(text)
+    control = RbcCase(case).control_dict
+    assert key in control, key
+    control[key] = value
 
 
 def test_seed_cell_in_a_straight_capillary_forms_a_parachute(tmp_path):

@@ -8,7 +8,6 @@ with species after two steps of rbcFoam (so the fields are no longer uniform).
 
 from __future__ import annotations
 
-import re
 import shutil
 from pathlib import Path
 
@@ -160,7 +159,7 @@ def test_species_run_through_a_forced_remesh_continues(tmp_path):
     assert main(["run", str(plain)]) == 0
     control = remeshed / "system" / "controlDict"
     full = control.read_text()
-    control.write_text(re.sub(r"\nendTime\s+[^;]+;", f"\nendTime {2 * STEP:g};", full))
+    RbcCase(remeshed).control_dict["endTime"] = float(f"{2 * STEP:g}")
     run_program("rbcFoam", remeshed, env=built_env())
     control.write_text(full)
     remesh(remeshed, load_scene(remeshed / "scene.yaml"), f"{2 * STEP:g}", "forced by the test")

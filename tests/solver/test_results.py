@@ -6,7 +6,6 @@ OpenFOAM needed); the last one kills a real rbcFoam run mid-way.
 
 from __future__ import annotations
 
-import re
 import shutil
 import signal
 import subprocess
@@ -218,16 +217,14 @@ needs_openfoam = pytest.mark.skipif(shutil.which("checkMesh") is None, reason="O
 
 def short_smoke_run(case: Path, end_time_s: float) -> None:
     """Tiny steps (rbcFoam is stable only below ~4e-6 s today), outputs every 5 steps."""
-    control = case / "system" / "controlDict"
-    text = control.read_text()
-    for key, value in {"deltaT": "2e-6", "endTime": repr(end_time_s), "adjustTimeStep": "no",
-                       "writeInterval": "1e-5", "writeControl": "adjustableRunTime"}.items():
-        text = re.sub(rf"^{key}\s+[^;]*;", f"{key} {value};", text, flags=re.M)
-    control.write_text(text)
+    rbc = RbcCase(case)
+    control = rbc.control_dict
+    for key, value in {"deltaT": 2e-6, "endTime": end_time_s, "adjustTimeStep": False,
+                       "writeInterval": 1e-5, "writeControl": "adjustableRunTime"}.items():
+        control[key] = value
     # The outer iterations of the current rbcFoam converge on the smoke mesh with
     # consistent SIMPLEC and several inner Stokes iterations (documented RBC controls)
-    solution = case / "system" / "fvSolution"
-    solution.write_text(solution.read_text().replace("RBC\n{", "RBC\n{\n    consistent yes;\n    nInnerCorrectors 5;", 1))
+    rbc.set_rbc_controls({"consistent": True, "nInnerCorrectors": 5})
 
 
 @pytest.mark.openfoam
