@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import csv
 import os
 import shutil
@@ -173,6 +174,6 @@ def test_a_run_resumed_by_a_solver_with_other_columns_keeps_its_series(tmp_path)
     rows = _rows(case)
     assert len(rows) == STEPS
     for kept, row in zip(before, rows[:3]):
-        assert row["elastic_viscosity_factor"] == "nan"
-        assert all(row[k] == kept[k] for k in names if k != "elastic_viscosity_factor")
+        assert math.isnan(row["elastic_viscosity_factor"])
+        assert all(row[k] == float(kept[k]) for k in names if k != "elastic_viscosity_factor")
     assert all(float(row["elastic_viscosity_factor"]) == 1.0 for row in rows[3:])
