@@ -1,10 +1,11 @@
 """Compiling foamrbc's C++ (``foamrbc/openfoam``) with wmake, cached by a source hash.
 
-Every directory under ``foamrbc/openfoam`` with a ``Make/files`` is a wmake
-target: libraries (``LIB =``) are built first, then programs (``EXE =``). The
-sources are copied into ``<cache>/build/<hash>/src`` and built there, so the
-checkout stays clean and each source state has its own binaries: switching
-branches back and forth never rebuilds, and a second set-up does nothing slow.
+The wmake targets under ``foamrbc/openfoam`` are built in the order ``TARGETS``
+lists: the libraries under ``src/`` (each before the ones that link it), then the
+programs under ``applications/``. The sources are copied into
+``<cache>/build/<hash>/src`` and built there, so the checkout stays clean and
+each source state has its own binaries: switching branches back and forth never
+rebuilds, and a second set-up does nothing slow.
 """
 
 from __future__ import annotations
@@ -66,15 +67,33 @@ def build_dir(hash_: str) -> BuildDir:
     return BuildDir(cache_dir() / "build" / hash_)
 
 
+#: wmake targets under ``foamrbc/openfoam``, in build order: each library before what links it
+#: (libfoamrbc links libfoamrbcHemoglobinKinetics; the programs link both)
+TARGETS = (
+    "src/hemoglobinKinetics",
+    "src/foamrbc",
+    "applications/solvers/rbcFoam",
+    "applications/utilities/foamrbcMeshQuality",
+    "applications/utilities/foamrbcHbKinetics",
+)
+
+
 def _targets(src_root: Path) -> list[Path]:
-    """wmake target directories, libraries first."""
-    dirs = [p.parent.parent for p in src_root.rglob("Make/files")]
+    """The wmake target directories, in the order of TARGETS.
 
-    def is_library(d: Path) -> bool:
-        lines = (d / "Make" / "files").read_text().splitlines()
-        return any(line.replace(" ", "").startswith("LIB=") for line in lines)
-
-    return sorted(dirs, key=lambda d: (not is_library(d), str(d)))
+    A directory with a ``Make/files`` that TARGETS does not list is an error, not silently skipped
+    or built in some order of its own.
+    """
+    found = {str(p.parent.parent.relative_to(src_root)) for p in src_root.rglob("Make/files")
+             if "lnInclude" not in p.parts}
+    unlisted = sorted(found - set(TARGETS))
+    missing = [t for t in TARGETS if t not in found]
+    if unlisted or missing:
+        raise BuildError(
+            "foamrbc/foam/build.py TARGETS does not match the wmake directories under "
+            f"{src_root}: unlisted {unlisted}, missing {missing}"
+        )
+    return [src_root / t for t in TARGETS]
 
 
 LATEST = "latest"
