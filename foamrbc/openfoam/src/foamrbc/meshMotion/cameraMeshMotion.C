@@ -3,38 +3,13 @@
 #include "volPointInterpolation.H"
 #include "wedgeFvPatch.H"
 #include "wallFvPatch.H"
-#include "IOdictionary.H"
+#include "addToRunTimeSelectionTable.H"
 #include "fixedNormalSlipFvPatchFields.H"
 
-Foam::autoPtr<Foam::membraneMeshMotion> Foam::cameraMeshMotion::New
-(
-    fvMesh& mesh,
-    const membraneSolid& solid
-)
+namespace Foam
 {
-    IOobject io
-    (
-        "cameraProperties", mesh.time().constant(), mesh,
-        IOobject::MUST_READ, IOobject::NO_WRITE, false
-    );
-    if (io.typeHeaderOk<IOdictionary>(true))
-    {
-        const IOdictionary dict(io);
-        const word frame(dict.get<word>("frame"));
-        if (frame == "camera")
-        {
-            Info<< "Mesh motion: camera frame (constant/cameraProperties)" << endl;
-            return autoPtr<membraneMeshMotion>(new cameraMeshMotion(mesh, solid, dict));
-        }
-        if (frame != "ale")
-        {
-            FatalIOErrorInFunction(dict)
-                << "cameraProperties: frame = " << frame
-                << ": allowed values are camera, ale" << exit(FatalIOError);
-        }
-    }
-    Info<< "Mesh motion: standard ALE (lab frame)" << endl;
-    return autoPtr<membraneMeshMotion>(new membraneMeshMotion(mesh, solid));
+    defineTypeNameAndDebug(cameraMeshMotion, 0);
+    addToRunTimeSelectionTable(fluidMeshMotion, cameraMeshMotion, dictionary);
 }
 
 
@@ -45,42 +20,10 @@ Foam::cameraMeshMotion::cameraMeshMotion
     const dictionary& cameraDict
 )
 :
-    membraneMeshMotion(mesh, solid),
+    fluidMeshMotion(mesh, solid, "cameraBearing", "fixedNormalSlip"),
     windowStart_(cameraDict.get<scalar>("windowStart")),
     capillaryEnd_(cameraDict.getOrDefault<scalar>("capillaryEnd", GREAT)),
-    referencePosition_(position(points0_)),
-    bearing_
-    (
-        IOobject
-        (
-            "cameraBearing",
-            mesh.time().timeName(),
-            mesh,
-            IOobject::NO_READ,
-            IOobject::NO_WRITE
-        ),
-        mesh,
-        dimensionedVector(dimLength, Zero),
-        [&]()
-        {
-            // the wall's normal bearing is set (fitted to the local radius)
-            // and its points slide along it, the ends slide (xi.n = 0),
-            // front/back are the wedge
-            wordList types(mesh.boundary().size(), "slip");
-            forAll(mesh.boundary(), patchi)
-            {
-                if (isA<wedgeFvPatch>(mesh.boundary()[patchi]))
-                {
-                    types[patchi] = "wedge";
-                }
-                else if (isA<wallFvPatch>(mesh.boundary()[patchi]))
-                {
-                    types[patchi] = "fixedNormalSlip";
-                }
-            }
-            return types;
-        }()
-    )
+    referencePosition_(position(points0_))
 {
     const List<vector2D> table(cameraDict.get<List<vector2D>>("profile"));
     if (table.size() < 2)
@@ -225,25 +168,18 @@ Foam::scalar Foam::cameraMeshMotion::wallRadiusVariation
 }
 
 
-Foam::tmp<Foam::pointField> Foam::cameraMeshMotion::newPoints
+Foam::scalar Foam::cameraMeshMotion::translation
 (
     const pointField& membranePositions
-)
+) const
 {
-    const bitSet& isMembrane = solid_.isMembranePoint();
+    // the membrane's mean axial displacement from the reference mesh
+    return position(membranePositions) - referencePosition_;
+}
 
-    // The rigid translation: the membrane's mean axial displacement from
-    // the reference mesh
-    const scalar s = position(membranePositions) - referencePosition_;
 
-    // The bearing xi (total, from the reference mesh, without the
-    // translation) smoothed on the current mesh, as the standard ALE's
-    const tmp<volScalarField> diffusivity(smoothingDiffusivity(membranePositions));
-
-    labelList heldCells;
-    vectorField heldValues;
-    heldMembraneCells(membranePositions, vector(s, 0, 0), heldCells, heldValues);
-
+void Foam::cameraMeshMotion::setWallDisplacement(scalar s)
+{
     // Wall faces: the normal part of the radial bearing that takes the
     // reference wall to the local radius at the same camera-frame axial
     // position x0 (the face's position on the reference mesh: the current
@@ -264,45 +200,20 @@ Foam::tmp<Foam::pointField> Foam::cameraMeshMotion::newPoints
             {
                 const vector dir(0, Cf[facei].y()/m.y(), Cf[facei].z()/m.y());
                 const scalar x0 = faces[start + facei].centre(points0_).x();
-                values[facei] = (capillaryRadius(x0 + s) - wallRadius(x0))*dir;
+                values[facei] = (capillaryRadius(x0 + s) - initialWallRadius(x0))*dir;
             }
         }
         refCast<fixedNormalSlipFvPatchVectorField>
         (
-            bearing_.boundaryFieldRef()[patchi]
+            displacement_.boundaryFieldRef()[patchi]
         ).fixedValue() = values;
     }
+}
 
-    fvVectorMatrix dEqn(fvm::laplacian(diffusivity(), bearing_));
-    dEqn.setValues(heldCells, heldValues);
-    dEqn.solve(mesh_.solverDict("cellDisplacement"));
 
-    const pointField pointBearing
-    (
-        volPointInterpolation::New(mesh_).interpolate(bearing_)().primitiveField()
-    );
-
-    tmp<pointField> tnew(new pointField(mesh_.nPoints()));
-    pointField& xNew = tnew.ref();
-    forAll(xNew, pointi)
-    {
-        if (isMembrane.test(pointi))
-        {
-            xNew[pointi] = membranePositions[pointi];
-            continue;
-        }
-        const vector2D m0(meridian(points0_[pointi]));
-        const vector& d = pointBearing[pointi];
-        scalar x = m0.x() + s + d.x();
-        scalar r = m0.y() + (d & radialDir_[pointi]);
-        if (onEnds_.test(pointi)) x = m0.x() + s;       // ends: slide radially
-        if (onAxis_.test(pointi)) r = 0;                // axis: slide along it
-        if (onWall_.test(pointi))
-        {
-            if (onEnds_.test(pointi)) x = m0.x() + s;   // corners: with the ends
-            r = capillaryRadius(x);                      // wall: slide along R(x)
-        }
-        xNew[pointi] = onWedge(pointi, x, max(r, 0));
-    }
-    return tnew;
+Foam::string Foam::cameraMeshMotion::endReason() const
+{
+    return
+        "the camera window's outlet reached the capillary's end x = "
+      + Foam::name(capillaryEnd_) + " m";
 }

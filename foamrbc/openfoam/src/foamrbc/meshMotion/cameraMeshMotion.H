@@ -60,8 +60,7 @@ Description
 #ifndef foamrbc_cameraMeshMotion_H
 #define foamrbc_cameraMeshMotion_H
 
-#include "membraneMeshMotion.H"
-#include "redCellMeasures.H"
+#include "fluidMeshMotion.H"
 #include "vector2DField.H"
 
 namespace Foam
@@ -69,7 +68,7 @@ namespace Foam
 
 class cameraMeshMotion
 :
-    public membraneMeshMotion
+    public fluidMeshMotion
 {
     //- The capillary profile R(x) [m], x increasing
     scalarField profileX_, profileR_;
@@ -84,18 +83,30 @@ class cameraMeshMotion
     //- Camera position of the reference mesh
     scalar referencePosition_;
 
-    //- The bearing xi (cell values), from the reference mesh
-    volVectorField bearing_;
-
     //- Wall patches (fixed-value bearing) and end patches (slip)
     labelList wallPatches_;
 
+protected:
+
+    //- s: the membrane's mean axial displacement from the reference mesh
+    virtual scalar translation(const pointField& membranePositions) const;
+
+    //- The capillary's radius
+    virtual scalar wallRadius(scalar x) const
+    {
+        return capillaryRadius(x);
+    }
+
+    //- The bearing's normal value on the wall: the reference wall taken to
+    //  the capillary radius at the translated position
+    virtual void setWallDisplacement(scalar s);
+
 public:
 
-    //- The mesh motion of a case: cameraMeshMotion when
-    //  constant/cameraProperties says frame camera, else the standard ALE
-    static autoPtr<membraneMeshMotion> New(fvMesh& mesh, const membraneSolid& solid);
+    TypeName("camera");
 
+    //- Construct from constant/cameraProperties (the bearing xi is the
+    //  base's smoothed displacement)
     cameraMeshMotion
     (
         fvMesh& mesh,
@@ -119,7 +130,10 @@ public:
     scalar outletPosition(const pointField& points) const;
 
     //- Whether the window's outlet has reached the capillary's end
-    bool reachedEnd(const pointField& points) const;
+    virtual bool reachedEnd(const pointField& points) const;
+
+    //- The capillary's end, for the run's status
+    virtual string endReason() const;
 
     //- Largest relative change of the capillary radius over lab
     //  xStart <= x <= xEnd: (max R - min R)/max R on the profile table
@@ -140,12 +154,7 @@ public:
     //- Fill the camera entries of a step's record: m_c, U_c over the step
     //  from pointsStart, the window shift, and how far the membrane's step
     //  was from a rigid translation, for the current mesh
-    void record(stepInfo& info, const pointField& pointsStart, scalar dt) const;
-
-    //- New mesh points for the given membrane positions
-    virtual tmp<pointField> newPoints(const pointField& membranePositions);
-
-    virtual volVectorField& smoothedDisplacement() { return bearing_; }
+    virtual void record(stepInfo& info, const pointField& pointsStart, scalar dt) const;
 };
 
 } // End namespace Foam

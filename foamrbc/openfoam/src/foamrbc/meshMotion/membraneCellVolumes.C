@@ -1,5 +1,5 @@
 #include "membraneCellVolumes.H"
-#include "membraneMeshMotion.H"
+#include "fluidMeshMotion.H"
 #include "wedgePolyPatch.H"
 
 Foam::scalar Foam::membraneCellVolumes::moment
@@ -67,7 +67,7 @@ Foam::membraneCellVolumes::membraneCellVolumes
     const polyPatch& fp = mesh.boundaryMesh()[front];
 
     List<vector2D> m(initialPoints.size());
-    forAll(initialPoints, i) m[i] = membraneMeshMotion::meridian(initialPoints[i]);
+    forAll(initialPoints, i) m[i] = fluidMeshMotion::meridian(initialPoints[i]);
 
     DynamicList<labelList> polys;
     DynamicList<label> cells;
@@ -111,13 +111,13 @@ Foam::membraneCellVolumes::membraneCellVolumes
 Foam::scalar Foam::membraneCellVolumes::apply
 (
     pointField& x,
-    const membraneMeshMotion& motion
+    const fluidMeshMotion& motion
 ) const
 {
     if (polygons_.empty()) return 0;
 
     List<vector2D> m(x.size());
-    forAll(x, i) m[i] = membraneMeshMotion::meridian(x[i]);
+    forAll(x, i) m[i] = fluidMeshMotion::meridian(x[i]);
 
     // axis points (r = 0 on the initial mesh) only move along the axis
     const scalar rTol = 1e-9*mesh_.bounds().mag();
@@ -170,7 +170,7 @@ Foam::scalar Foam::membraneCellVolumes::apply
 void Foam::membraneCellVolumes::alignTwins
 (
     pointField& x,
-    const membraneMeshMotion& motion
+    const fluidMeshMotion& motion
 ) const
 {
     forAll(x, p)
@@ -178,7 +178,7 @@ void Foam::membraneCellVolumes::alignTwins
         const label f = frontTwin_[p];
         if (f != p)
         {
-            const vector2D m(membraneMeshMotion::meridian(x[f]));
+            const vector2D m(fluidMeshMotion::meridian(x[f]));
             x[p] = motion.onWedge(p, m.x(), m.y());
         }
     }

@@ -36,7 +36,7 @@ Description
 namespace Foam
 {
 
-class membraneMeshMotion;
+class fluidMeshMotion;
 
 class membraneCellVolumes
 {
@@ -88,11 +88,11 @@ public:
     const scalarField& initialMoments() const { return moment0_; }
 
     //- Put every back-plane point at its front twin's meridian position
-    void alignTwins(pointField& x, const membraneMeshMotion& motion) const;
+    void alignTwins(pointField& x, const fluidMeshMotion& motion) const;
 
     //- Project the points x onto the membrane cell volume constraints;
     //  returns the largest relative volume error before the projection
-    scalar apply(pointField& x, const membraneMeshMotion& motion) const;
+    scalar apply(pointField& x, const fluidMeshMotion& motion) const;
 };
 
 } // End namespace Foam

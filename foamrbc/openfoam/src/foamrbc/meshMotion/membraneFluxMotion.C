@@ -1,26 +1,28 @@
 #include "membraneFluxMotion.H"
-#include "membraneMeshMotion.H"
+#include "fluidMeshMotion.H"
 
 Foam::membraneFluxMotion::membraneFluxMotion
 (
     const membraneCellVolumes& cells,
     const membraneSolid& solid,
     const pointField& initialPoints,
-    label nModes
+    label nModes,
+    bool keepCells
 )
 :
     cells_(cells),
+    keepCells_(keepCells),
     wedgeFactor_(0),
     momentScale_(0)
 {
     const fvMesh& mesh = cells.mesh();
     const pointField& points = mesh.points();
     List<vector2D> m(points.size());
-    forAll(points, i) m[i] = membraneMeshMotion::meridian(points[i]);
+    forAll(points, i) m[i] = fluidMeshMotion::meridian(points[i]);
     // the modes' arc lengths and the tolerance's scale from the initial
     // mesh, so that a restarted run constrains what the uninterrupted did
     List<vector2D> m0(initialPoints.size());
-    forAll(initialPoints, i) m0[i] = membraneMeshMotion::meridian(initialPoints[i]);
+    forAll(initialPoints, i) m0[i] = fluidMeshMotion::meridian(initialPoints[i]);
 
     bitSet isOuter(mesh.nFaces());
     for (label k = 0; k < solid.nRedCells(); ++k)
@@ -146,7 +148,7 @@ Foam::scalar Foam::membraneFluxMotion::apply
     const surfaceScalarField& phi,
     scalar dt,
     bool keepCells,
-    const membraneMeshMotion& motion,
+    const fluidMeshMotion& motion,
     scalar& cellVolumeError
 ) const
 {
@@ -188,8 +190,8 @@ Foam::scalar Foam::membraneFluxMotion::apply
     {
         for (const label p : poly)
         {
-            m[p] = membraneMeshMotion::meridian(x[p]);
-            m0[p] = membraneMeshMotion::meridian(x0[p]);
+            m[p] = fluidMeshMotion::meridian(x[p]);
+            m0[p] = fluidMeshMotion::meridian(x0[p]);
         }
     }
     const scalar rTol = 1e-9*cells_.mesh().bounds().mag();

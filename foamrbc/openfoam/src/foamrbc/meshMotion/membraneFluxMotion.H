@@ -56,15 +56,20 @@ Description
 #ifndef foamrbc_membraneFluxMotion_H
 #define foamrbc_membraneFluxMotion_H
 
-#include "membraneCellVolumes.H"
-#include "surfaceFields.H"
+#include "membraneConstraint.H"
 
 namespace Foam
 {
 
 class membraneFluxMotion
+:
+    public membraneConstraint
 {
     const membraneCellVolumes& cells_;
+
+    //- Whether the membrane cells keep their volumes too
+    //  (RBC conserveMembraneCells)
+    bool keepCells_;
 
     //- Front points (start, end) of each outer face's meridian edge
     List<Pair<label>> edges_;
@@ -93,7 +98,8 @@ public:
         const membraneCellVolumes& cells,
         const membraneSolid& solid,
         const pointField& initialPoints,
-        label nModes
+        label nModes,
+        bool keepCells
     );
 
     //- Project the membrane points x (start of the step: x0) onto the
@@ -108,9 +114,21 @@ public:
         const surfaceScalarField& phi,
         scalar dt,
         bool keepCells,
-        const membraneMeshMotion& motion,
+        const fluidMeshMotion& motion,
         scalar& cellVolumeError
     ) const;
+
+    //- As a constraint of the step: the flux mismatch in
+    //  info.membraneFluxMismatch, the cell volume error in
+    //  info.membraneVolumeError
+    virtual void apply(pointField& x, const membraneStep& step, stepInfo& info) const
+    {
+        info.membraneFluxMismatch = apply
+        (
+            x, step.startPoints, step.phi, step.deltaT, keepCells_, step.motion,
+            info.membraneVolumeError
+        );
+    }
 };
 
 } // End namespace Foam

@@ -1,14 +1,16 @@
 #include "membraneHourglass.H"
-#include "membraneMeshMotion.H"
+#include "fluidMeshMotion.H"
 #include "vector2DField.H"
 
 Foam::membraneHourglass::membraneHourglass
 (
     const membraneCellVolumes& cells,
+    const pointField& referencePoints,
     scalar omega
 )
 :
     cells_(cells),
+    X_(referencePoints),
     omega_(omega)
 {
     if (omega < 0 || omega > 1)
@@ -25,7 +27,7 @@ Foam::scalar Foam::membraneHourglass::apply
 (
     pointField& x,
     const pointField& X,
-    const membraneMeshMotion& motion
+    const fluidMeshMotion& motion
 ) const
 {
     const List<labelList>& polygons = cells_.polygons();
@@ -38,8 +40,8 @@ Foam::scalar Foam::membraneHourglass::apply
         vector2D xMean(Zero), XMean(Zero);
         for (const label p : poly)
         {
-            xMean += membraneMeshMotion::meridian(x[p]);
-            XMean += membraneMeshMotion::meridian(X[p]);
+            xMean += fluidMeshMotion::meridian(x[p]);
+            XMean += fluidMeshMotion::meridian(X[p]);
         }
         xMean /= poly.size();
         XMean /= poly.size();
@@ -48,8 +50,8 @@ Foam::scalar Foam::membraneHourglass::apply
         scalar XX = 0, XR = 0, RR = 0, xX = 0, xR = 0, rX = 0, rR = 0;
         for (const label p : poly)
         {
-            const vector2D dX(membraneMeshMotion::meridian(X[p]) - XMean);
-            const vector2D dx(membraneMeshMotion::meridian(x[p]) - xMean);
+            const vector2D dX(fluidMeshMotion::meridian(X[p]) - XMean);
+            const vector2D dx(fluidMeshMotion::meridian(x[p]) - xMean);
             XX += dX.x()*dX.x(); XR += dX.x()*dX.y(); RR += dX.y()*dX.y();
             xX += dx.x()*dX.x(); xR += dx.x()*dX.y();
             rX += dx.y()*dX.x(); rR += dx.y()*dX.y();
@@ -62,7 +64,7 @@ Foam::scalar Foam::membraneHourglass::apply
 
         for (const label p : poly)
         {
-            const vector2D dX(membraneMeshMotion::meridian(X[p]) - XMean);
+            const vector2D dX(fluidMeshMotion::meridian(X[p]) - XMean);
             const vector2D guess
             (
                 xMean.x() + Gxx*dX.x() + GxR*dX.y(),
@@ -78,7 +80,7 @@ Foam::scalar Foam::membraneHourglass::apply
     forAll(count, p)
     {
         if (!count[p]) continue;
-        const vector2D m(membraneMeshMotion::meridian(x[p]));
+        const vector2D m(fluidMeshMotion::meridian(x[p]));
         mismatch[p] = predicted[p]/count[p] - m;
         if (m.y() < rTol) mismatch[p].y() = 0;  // axis points stay on the axis
     }
@@ -105,11 +107,11 @@ Foam::scalar Foam::membraneHourglass::apply
             }
         }
         vector2D rough(n ? mismatch[p] - neighbours/n : mismatch[p]);
-        if (membraneMeshMotion::meridian(x[p]).y() < rTol) rough.y() = 0;   // on the axis
+        if (fluidMeshMotion::meridian(x[p]).y() < rTol) rough.y() = 0;   // on the axis
         worst = max(worst, mag(rough));
         if (active())
         {
-            const vector2D m(membraneMeshMotion::meridian(x[p]) + omega_*rough);
+            const vector2D m(fluidMeshMotion::meridian(x[p]) + omega_*rough);
             moved[p] = motion.onWedge(p, m.x(), m.y());
         }
     }

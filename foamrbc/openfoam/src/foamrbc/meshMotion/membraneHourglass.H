@@ -30,21 +30,31 @@ Description
 #ifndef foamrbc_membraneHourglass_H
 #define foamrbc_membraneHourglass_H
 
-#include "membraneCellVolumes.H"
+#include "membraneConstraint.H"
 
 namespace Foam
 {
 
 class membraneHourglass
+:
+    public membraneConstraint
 {
     const membraneCellVolumes& cells_;
+
+    //- Reference positions of the points (membraneSolid::referencePoints)
+    const pointField& X_;
 
     //- Fraction of the mismatch removed per step (0: off)
     scalar omega_;
 
 public:
 
-    membraneHourglass(const membraneCellVolumes& cells, scalar omega);
+    membraneHourglass
+    (
+        const membraneCellVolumes& cells,
+        const pointField& referencePoints,
+        scalar omega
+    );
 
     bool active() const { return omega_ > 0; }
 
@@ -55,8 +65,15 @@ public:
     (
         pointField& x,
         const pointField& X,
-        const membraneMeshMotion& motion
+        const fluidMeshMotion& motion
     ) const;
+
+    //- As a constraint of the step: the points' reference positions, and
+    //  the mismatch in info.membraneHourglass
+    virtual void apply(pointField& x, const membraneStep& step, stepInfo& info) const
+    {
+        info.membraneHourglass = apply(x, X_, step.motion);
+    }
 };
 
 } // End namespace Foam

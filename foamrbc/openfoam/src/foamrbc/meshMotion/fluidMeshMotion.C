@@ -1,15 +1,57 @@
-#include "membraneMeshMotion.H"
+#include "fluidMeshMotion.H"
+#include "aleMeshMotion.H"
 #include "fvm.H"
 #include "fvc.H"
 #include "volPointInterpolation.H"
 #include "wedgeFvPatch.H"
 #include "wallFvPatch.H"
 #include "SortableList.H"
+#include "IOdictionary.H"
 
-Foam::membraneMeshMotion::membraneMeshMotion
+namespace Foam
+{
+    defineTypeNameAndDebug(fluidMeshMotion, 0);
+    defineRunTimeSelectionTable(fluidMeshMotion, dictionary);
+}
+
+
+Foam::autoPtr<Foam::fluidMeshMotion> Foam::fluidMeshMotion::New
 (
     fvMesh& mesh,
     const membraneSolid& solid
+)
+{
+    IOobject io
+    (
+        "cameraProperties", mesh.time().constant(), mesh,
+        IOobject::MUST_READ, IOobject::NO_WRITE, false
+    );
+    // without constant/cameraProperties: the standard ALE
+    dictionary frameDict;
+    word frame(aleMeshMotion::typeName);
+    if (io.typeHeaderOk<IOdictionary>(true))
+    {
+        frameDict = IOdictionary(io);
+        frame = frameDict.get<word>("frame");
+    }
+    auto cstrIter = dictionaryConstructorTablePtr_->cfind(frame);
+    if (!cstrIter.found())
+    {
+        FatalIOErrorInFunction(frameDict)
+            << "cameraProperties: frame = " << frame << ": allowed values are "
+            << dictionaryConstructorTablePtr_->sortedToc() << exit(FatalIOError);
+    }
+    Info<< "Mesh motion: " << frame << " frame" << endl;
+    return cstrIter()(mesh, solid, frameDict);
+}
+
+
+Foam::fluidMeshMotion::fluidMeshMotion
+(
+    fvMesh& mesh,
+    const membraneSolid& solid,
+    const word& displacementName,
+    const word& wallPatchType
 )
 :
     mesh_(mesh),
@@ -21,11 +63,11 @@ Foam::membraneMeshMotion::membraneMeshMotion
     onEnds_(mesh.nPoints()),
     fixedPatches_(readFixedPatches(mesh, solid.dict())),
     onFixed_(mesh.nPoints()),
-    cellDisplacement_
+    displacement_
     (
         IOobject
         (
-            "cellDisplacement",
+            displacementName,
             mesh.time().timeName(),
             mesh,
             IOobject::NO_READ,
@@ -35,14 +77,19 @@ Foam::membraneMeshMotion::membraneMeshMotion
         dimensionedVector(dimLength, Zero),
         [&]()
         {
-            // slip on wall and ends (points slide along them), wedge on
-            // front/back, zero displacement on fixed patches
+            // slip on the ends (points slide along them), the frame's type
+            // on the wall, wedge on front/back, zero displacement on fixed
+            // patches
             wordList types(mesh.boundary().size(), "slip");
             forAll(mesh.boundary(), patchi)
             {
                 if (isA<wedgeFvPatch>(mesh.boundary()[patchi]))
                 {
                     types[patchi] = "wedge";
+                }
+                else if (isA<wallFvPatch>(mesh.boundary()[patchi]))
+                {
+                    types[patchi] = wallPatchType;
                 }
             }
             for (const label patchi : fixedPatches_)
@@ -105,7 +152,7 @@ Foam::membraneMeshMotion::membraneMeshMotion
 }
 
 
-Foam::labelList Foam::membraneMeshMotion::readFixedPatches
+Foam::labelList Foam::fluidMeshMotion::readFixedPatches
 (
     const fvMesh& mesh,
     const dictionary& dict
@@ -130,12 +177,12 @@ Foam::labelList Foam::membraneMeshMotion::readFixedPatches
                 << exit(FatalIOError);
         }
     }
-    Info<< "membraneMeshMotion: points of " << names << " stay fixed" << endl;
+    Info<< "fluidMeshMotion: points of " << names << " stay fixed" << endl;
     return ids;
 }
 
 
-Foam::scalar Foam::membraneMeshMotion::interpolate
+Foam::scalar Foam::fluidMeshMotion::interpolate
 (
     const scalarField& xs,
     const scalarField& ys,
@@ -156,13 +203,13 @@ Foam::scalar Foam::membraneMeshMotion::interpolate
 }
 
 
-Foam::scalar Foam::membraneMeshMotion::wallRadius(scalar x) const
+Foam::scalar Foam::fluidMeshMotion::initialWallRadius(scalar x) const
 {
     return interpolate(wallX_, wallR_, x);
 }
 
 
-Foam::tmp<Foam::pointField> Foam::membraneMeshMotion::advanceMembrane
+Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::advanceMembrane
 (
     const pointField& x,
     const vectorField& pointVelocity,
@@ -184,7 +231,7 @@ Foam::tmp<Foam::pointField> Foam::membraneMeshMotion::advanceMembrane
 }
 
 
-void Foam::membraneMeshMotion::dilate
+void Foam::fluidMeshMotion::dilate
 (
     pointField& x,
     const labelList& cellPoints,
@@ -200,7 +247,7 @@ void Foam::membraneMeshMotion::dilate
 }
 
 
-Foam::tmp<Foam::volScalarField> Foam::membraneMeshMotion::smoothingDiffusivity
+Foam::tmp<Foam::volScalarField> Foam::fluidMeshMotion::smoothingDiffusivity
 (
     const pointField& membranePositions
 ) const
@@ -233,7 +280,7 @@ Foam::tmp<Foam::volScalarField> Foam::membraneMeshMotion::smoothingDiffusivity
 }
 
 
-void Foam::membraneMeshMotion::heldMembraneCells
+void Foam::fluidMeshMotion::heldMembraneCells
 (
     const pointField& membranePositions,
     const vector& offset,
@@ -254,27 +301,35 @@ void Foam::membraneMeshMotion::heldMembraneCells
 }
 
 
-Foam::tmp<Foam::pointField> Foam::membraneMeshMotion::newPoints
+Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
 (
     const pointField& membranePositions
 )
 {
     const bitSet& isMembrane = solid_.isMembranePoint();
 
+    // The frame's rigid translation (ale: 0); it never goes through the
+    // variable-diffusivity solve
+    const scalar s = translation(membranePositions);
+
+    // The displacement (total, from the initial mesh, without the
+    // translation), smoothed on the current mesh with the membrane cells
+    // held at their material displacement
     const tmp<volScalarField> diffusivity(smoothingDiffusivity(membranePositions));
 
-    // Membrane cells are held at their material displacement
     labelList heldCells;
     vectorField heldValues;
-    heldMembraneCells(membranePositions, Zero, heldCells, heldValues);
+    heldMembraneCells(membranePositions, vector(s, 0, 0), heldCells, heldValues);
 
-    fvVectorMatrix dEqn(fvm::laplacian(diffusivity(), cellDisplacement_));
+    setWallDisplacement(s);
+
+    fvVectorMatrix dEqn(fvm::laplacian(diffusivity(), displacement_));
     dEqn.setValues(heldCells, heldValues);
     dEqn.solve(mesh_.solverDict("cellDisplacement"));
 
     const pointField pointDisplacement
     (
-        volPointInterpolation::New(mesh_).interpolate(cellDisplacement_)().primitiveField()
+        volPointInterpolation::New(mesh_).interpolate(displacement_)().primitiveField()
     );
 
     tmp<pointField> tnew(new pointField(mesh_.nPoints()));
@@ -288,13 +343,13 @@ Foam::tmp<Foam::pointField> Foam::membraneMeshMotion::newPoints
         }
         const vector2D m0(meridian(points0_[pointi]));
         const vector& d = pointDisplacement[pointi];
-        scalar x = m0.x() + d.x();
+        scalar x = m0.x() + s + d.x();
         scalar r = m0.y() + (d & radialDir_[pointi]);
-        if (onEnds_.test(pointi)) x = m0.x();          // ends: slide radially
+        if (onEnds_.test(pointi)) x = m0.x() + s;      // ends: slide radially
         if (onAxis_.test(pointi)) r = 0;               // axis: slide along it
         if (onWall_.test(pointi))
         {
-            if (onEnds_.test(pointi)) x = m0.x();      // corners stay
+            if (onEnds_.test(pointi)) x = m0.x() + s;  // corners: with the ends
             r = wallRadius(x);                          // wall: slide along it
         }
         if (onFixed_.test(pointi))                      // fixed patches: pinned

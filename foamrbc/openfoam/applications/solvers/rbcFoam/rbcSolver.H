@@ -1,0 +1,239 @@
+/*---------------------------------------------------------------------------*\
+Class
+    Foam::rbcSolver
+
+Description
+    rbcFoam's state and the parts of its time step (docs/rbcFoam.md has the
+    method): the fields, the membrane solid, the frame (fluidMeshMotion, run
+    time selected), the membrane point constraints, the species, the
+    controls (rbcControls) and the adaptive-step state.
+
+    A step starts from a checkpoint (saveCheckpoint): time, mesh points, U,
+    p, phi, the elastic stress and secant modulus, the deformation gradient
+    and the frame's smoothed displacement. Both retries restore all of it
+    (restoreCheckpoint): the step whose outer iterations did not converge
+    and the step that took the mesh quality across the limits with a jump.
+    (The Anderson history needs no checkpoint: solveFlow starts it afresh.)
+    The adaptive-step state (elastic viscosity factor, waits, the last mesh
+    quality, the frozen flow) is no part of it: a retry changes it on
+    purpose.
+\*---------------------------------------------------------------------------*/
+
+#ifndef foamrbc_rbcSolver_H
+#define foamrbc_rbcSolver_H
+
+#include "fvCFD.H"
+#include "rbcControls.H"
+#include "membraneSolid.H"
+#include "fluidMeshMotion.H"
+#include "membraneCellVolumes.H"
+#include "membraneConstraint.H"
+#include "redCellMeasures.H"
+#include "redCellSpecies.H"
+#include "elasticForceFlux.H"
+#include "andersonAcceleration.H"
+#include "scalarIOList.H"
+
+namespace Foam
+{
+
+class cameraMeshMotion;
+
+class rbcSolver
+{
+    // The state a step starts from, restored by both retries
+    struct checkpoint
+    {
+        scalar time;
+        label timeIndex;
+        pointField points;
+        volVectorField U;
+        volScalarField p;
+        surfaceScalarField phi;
+        volSymmTensorField tau;
+        volScalarField secantModulus;
+        tensorField F;
+        volVectorField displacement;
+
+        checkpoint(const rbcSolver& solver);
+    };
+
+    Time& runTime_;
+    fvMesh& mesh_;
+    const rbcControls controls_;
+
+    volScalarField p_;
+    volVectorField U_;
+    surfaceScalarField phi_;
+
+    membraneSolid solid_;
+    autoPtr<fluidMeshMotion> frame_;
+    membraneCellVolumes membraneVolumes_;
+
+    //- Corrections of the membrane points after they moved, in order
+    PtrList<membraneConstraint> constraints_;
+
+    redCellMeasures measures_;
+
+    //- Viscosity per zone (constant/transportProperties)
+    volScalarField mu_;
+
+    //- Elastic extra stress, its secant modulus (the implicit elastic
+    //  viscosity is k modulus dt) and the membrane cells' deformation
+    //  gradient, from their points and reference positions
+    volSymmTensorField tau_;
+    volTensorField F_;
+    volScalarField secantModulus_;
+
+    //- The elastic force as a face flux (elasticForceFlux)
+    elasticForceFlux forceFlux_;
+    surfaceScalarField phiForce_;
+
+    //- Each red cell's volume on the initial mesh (constant/redCellVolumes0)
+    scalarIOList initialVolumes_;
+
+    label pRefCell_;
+    scalar pRefValue_;
+
+    autoPtr<redCellSpecies> species_;
+    andersonAcceleration acceleration_;
+    label outletPatch_;
+
+    //- The step's record
+    stepInfo info_;
+
+    autoPtr<checkpoint> checkpoint_;
+
+
+    // The step
+
+        //- This step translates the frozen flow
+        bool frozenStep_;
+
+        //- Outer iterations of the last solveFlow, and whether it ended on a
+        //  NaN or runaway velocity
+        label outer_;
+        bool diverged_;
+
+        //- Mesh quality after moveMesh
+        scalar maxNonOrthStep_;
+        scalar maxSkewStep_;
+
+
+    // Adaptive-step state
+
+        scalar elasticViscosityFactor_;
+        label stepsSinceFactorChange_;
+        label factorRelaxWait_;
+        bool factorJustRelaxed_;
+
+        bool qualityRetried_;
+        label holdDeltaT_;
+        scalar lastMaxNonOrth_;
+        scalar lastMaxSkew_;
+
+        bool flowFrozen_;
+        label frozenSteps_;
+        scalar frozenVelocity_;
+
+
+    // Private member functions
+
+        void readViscosity();
+        const cameraMeshMotion& camera() const;
+
+        //- One momentum solve and its pressure corrections at fixed stress
+        void solveStokes(const volVectorField& Ustar, label inner);
+        void correctPressure
+        (
+            fvVectorMatrix& UEqn,
+            const volVectorField& Urelaxed,
+            const surfaceScalarField& phiRelaxed,
+            scalar alphaU,
+            label inner,
+            label pCorr
+        );
+
+        //- Write postProcessing/rbcFoam/status for the Python run loop
+        void writeStatus(const word& state, const string& reason) const;
+
+        //- Land on the end time: a last step of up to 1.5 deltaT
+        void landOnEndTime();
+
+public:
+
+    explicit rbcSolver(fvMesh& mesh);
+
+    const rbcControls& controls() const { return controls_; }
+
+
+    // The checkpoint
+
+        void saveCheckpoint();
+        void restoreCheckpoint();
+
+
+    // A step, in the order rbcFoam's main() calls them
+
+        //- Land on the end time, advance the time, and decide whether this
+        //  step translates the frozen flow
+        void beginStep();
+
+        bool frozenStep() const { return frozenStep_; }
+
+        //- The outer iterations at the checkpoint's positions; whether they
+        //  converged
+        bool solveFlow();
+
+        //- After a step that did not converge (and restoreCheckpoint): set
+        //  the retry up, a larger elastic viscosity or else half the step;
+        //  false when neither is left
+        bool retryNotConverged();
+
+        //- Move the membrane with the converged flow, apply the
+        //  constraints, let the fluid mesh follow, restore the red cells'
+        //  volumes, and measure the mesh quality
+        void moveMesh();
+
+        //- Whether the step crossed the quality limits with a jump and is
+        //  to be retried once with half the step (then call restoreCheckpoint
+        //  and retryQualityJump)
+        bool qualityJumped();
+        void retryQualityJump();
+
+        //- The frozen flow step: translate the mesh and the flow with the
+        //  camera
+        void translateFrozenFlow();
+
+        //- Dissolved O2 and hemoglobin for the step (if the case has them)
+        void solveSpecies();
+
+        //- Write the step's line of steps.csv
+        void record();
+
+        //- Whether the mesh crossed the quality limits: the run stops for
+        //  remeshing
+        bool needsRemesh() const;
+
+        //- Whether the frame has reached its end (camera: the capillary's)
+        bool frameReachedEnd() const;
+
+        //- After a full step: freeze the flow if it is steady in the camera
+        void freezeFlowIfSteady();
+
+        //- After the write: relax the elastic viscosity factor, grow or hold
+        //  the step, land on the end time
+        void adjustStep();
+
+
+    // How the run ends: write, the status, the exit code
+
+        int stopDiverged();
+        int stopForRemesh();
+        int finishAtFrameEnd();
+        int finishAtEndTime();
+};
+
+} // End namespace Foam
+
+#endif

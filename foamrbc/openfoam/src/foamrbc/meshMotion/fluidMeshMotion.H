@@ -1,0 +1,215 @@
+/*---------------------------------------------------------------------------*\
+Class
+    Foam::fluidMeshMotion
+
+Description
+    The frame of a run: how the mesh moves around the membrane. Abstract
+    base, selected at run time by constant/cameraProperties
+        frame       camera;     // or ale
+    (no cameraProperties: ale, the seed's standard ALE):
+      - ale (aleMeshMotion): the lab frame; the fluid points follow the
+        membrane's displacement from the initial mesh;
+      - camera (cameraMeshMotion): a window that travels with the cells.
+
+    What the frames share, and this class does once (newPoints): membrane
+    points take the positions given; the fluid points follow by a Laplacian
+    smoothing of a displacement field from the initial mesh, the membrane
+    cells held at their material displacement, with a diffusivity 1/d^2 in
+    the distance d to the nearest membrane point (cells near the red cells
+    move almost rigidly instead of folding); the whole mesh is translated
+    axially by the frame's translation s (ale: 0) outside that solve; wall
+    points slide along the frame's wall radius R(x), inlet/outlet points
+    slide radially, axis points slide along the axis. What a frame adds: s,
+    the wall radius, and the displacement's wall values.
+
+    Everything is done in meridian coordinates (x, r): a point keeps its
+    wedge angle, so the wedge stays planar whatever the displacement.
+
+    Optional, in constant/membraneProperties (ale frame only):
+        meshMotion { fixedPatches (inlet outlet); }
+    pins the points of the named patches at their initial positions (the
+    smoothing sees a zero displacement there) instead of letting them slide:
+    for cases whose boundaries are not a capillary's, e.g. the spherical
+    shell of the inflation test. Membrane points on such a patch still follow
+    the material. Without the entry nothing is pinned. A mesh without wall
+    faces is fine (there is no wall to slide along).
+\*---------------------------------------------------------------------------*/
+
+#ifndef foamrbc_fluidMeshMotion_H
+#define foamrbc_fluidMeshMotion_H
+
+#include "fvMesh.H"
+#include "volFields.H"
+#include "membraneSolid.H"
+#include "redCellMeasures.H"
+#include "runTimeSelectionTables.H"
+
+namespace Foam
+{
+
+class fluidMeshMotion
+{
+protected:
+
+    fvMesh& mesh_;
+    const membraneSolid& solid_;
+
+    //- The initial mesh (constant/polyMesh/points)
+    pointField points0_;
+
+    //- Unit radial direction of every point in the y-z plane (0 on the axis)
+    vectorField radialDir_;
+
+    //- Point kinds
+    bitSet onAxis_, onWall_, onEnds_;
+
+    //- Patches whose points stay at their initial positions
+    //  (membraneProperties meshMotion.fixedPatches), and their points
+    labelList fixedPatches_;
+    bitSet onFixed_;
+
+    //- The initial wall as r(x), from the initial wall points (sorted by x)
+    scalarField wallX_, wallR_;
+
+    //- The smoothed displacement from the initial mesh, without the
+    //  translation (cell values)
+    volVectorField displacement_;
+
+    //- Radius of the initial wall at x
+    scalar initialWallRadius(scalar x) const;
+
+    //- Piecewise-linear y(x) of a table sorted in x, constant beyond its ends
+    static scalar interpolate(const scalarField& xs, const scalarField& ys, scalar x);
+
+    //- Patch indices named by meshMotion.fixedPatches (empty without it)
+    static labelList readFixedPatches(const fvMesh& mesh, const dictionary& dict);
+
+    //- Smoothing diffusivity 1/(d^2 + h^2) on the mesh's current cell
+    //  centres, d the distance to the nearest of the membrane points given
+    tmp<volScalarField> smoothingDiffusivity(const pointField& membranePositions) const;
+
+    //- The membrane cells and the displacement they are held at: the mean
+    //  over each cell's points of (membrane position - initial point) - offset
+    void heldMembraneCells
+    (
+        const pointField& membranePositions,
+        const vector& offset,
+        labelList& cells,
+        vectorField& values
+    ) const;
+
+
+    // What a frame adds to newPoints
+
+        //- Axial translation of the whole mesh from the initial one for the
+        //  given membrane positions
+        virtual scalar translation(const pointField& membranePositions) const = 0;
+
+        //- Radius the wall points slide along, at x
+        virtual scalar wallRadius(scalar x) const = 0;
+
+        //- Set the displacement's values on the wall for translation s
+        virtual void setWallDisplacement(scalar s)
+        {}
+
+
+public:
+
+    //- Runtime type information
+    TypeName("fluidMeshMotion");
+
+    declareRunTimeSelectionTable
+    (
+        autoPtr,
+        fluidMeshMotion,
+        dictionary,
+        (
+            fvMesh& mesh,
+            const membraneSolid& solid,
+            const dictionary& frameDict
+        ),
+        (mesh, solid, frameDict)
+    );
+
+    //- Construct with the displacement field's name and the patch type it
+    //  has on walls (other patches: slip, wedge on wedges, fixedValue on
+    //  fixed patches)
+    fluidMeshMotion
+    (
+        fvMesh& mesh,
+        const membraneSolid& solid,
+        const word& displacementName,
+        const word& wallPatchType
+    );
+
+    //- The frame of a case: constant/cameraProperties' frame (camera|ale),
+    //  ale without the file
+    static autoPtr<fluidMeshMotion> New(fvMesh& mesh, const membraneSolid& solid);
+
+    virtual ~fluidMeshMotion() = default;
+
+    //- Meridian coordinates (x, r) of a point
+    static vector2D meridian(const point& p)
+    {
+        return vector2D(p.x(), Foam::sqrt(sqr(p.y()) + sqr(p.z())));
+    }
+
+    //- The point at meridian position (x, r) on point i's wedge plane
+    point onWedge(label pointi, scalar x, scalar r) const
+    {
+        return point(x, 0, 0) + r*radialDir_[pointi];
+    }
+
+    //- Advance membrane points by dt*pointVelocity (meridian components),
+    //  other points unchanged
+    tmp<pointField> advanceMembrane
+    (
+        const pointField& x,
+        const vectorField& pointVelocity,
+        scalar dt
+    ) const;
+
+    //- Dilate the points of one red cell about its axial centroid xc by s
+    //  in meridian coordinates (x - xc and r scale by s): restores the
+    //  enclosed volume by s^3 without moving the cell or changing its shape
+    void dilate(pointField& x, const labelList& cellPoints, scalar xc, scalar s) const;
+
+    //- New mesh points for the given membrane point positions
+    tmp<pointField> newPoints(const pointField& membranePositions);
+
+    //- The smoothed displacement field newPoints solves for. Its
+    //  non-orthogonal correction is lagged (taken from the field's current
+    //  values), so the fluid mesh of a step depends slightly on the field
+    //  it starts from: a step that is retried restores it
+    volVectorField& smoothedDisplacement() { return displacement_; }
+    const volVectorField& smoothedDisplacement() const { return displacement_; }
+
+
+    // What the solver asks of a frame
+
+        //- Fill the frame's entries of a step's record (ale: none)
+        virtual void record
+        (
+            stepInfo& info,
+            const pointField& pointsStart,
+            scalar dt
+        ) const
+        {}
+
+        //- Whether the run is over because the frame has reached the end
+        //  of what it can see (ale: never)
+        virtual bool reachedEnd(const pointField& points) const
+        {
+            return false;
+        }
+
+        //- Why reachedEnd is true, for the run's status
+        virtual string endReason() const
+        {
+            return string::null;
+        }
+};
+
+} // End namespace Foam
+
+#endif
