@@ -7,8 +7,8 @@ Description
     SIAM J. Numer. Anal. 49, 2011, "type II", mixing 1).
 
     rbcFoam's outer iteration (stress at the iterate, then SIMPLEC at fixed
-    stress) converges linearly, ~0.9 per iteration in the seed's throat: the
-    slow modes are few, so a combination of the last few iterates removes them.
+    stress) converges linearly, slowly where the step is hard: the slow
+    modes are few, so a combination of the last few iterates removes them.
     With r_k the residual to be fitted (here the velocity change g(x_k) - x_k)
     and g_k the map's output, the next iterate is
         x_{k+1} = g_k - sum_j gamma_j (g_{j+1} - g_j),

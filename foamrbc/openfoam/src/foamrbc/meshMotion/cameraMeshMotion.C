@@ -132,8 +132,9 @@ void Foam::cameraMeshMotion::record
     const scalar translation = info.cameraPosition - position(pointsStart);
     // root mean square over the membrane points: the largest single point's
     // deviation is the hourglass control's and the projections' tangential
-    // adjustments (0.03-0.08 of the step in oxygen-6.5's throat while the
-    // cells' shapes and spacing hardly changed)
+    // adjustments, which are a sizeable fraction of the step while the
+    // cells' shapes and spacing hardly change
+    // (docs/decisions/solver-history.md)
     scalar sumSqr = 0;
     label n = 0;
     for (const label pointi : solid_.isMembranePoint())

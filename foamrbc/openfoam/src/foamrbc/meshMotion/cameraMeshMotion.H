@@ -24,9 +24,8 @@ Description
         in the standard ALE, x = x0 + s + xi_x, r = R(x) from the tabulated
         profile of constant/cameraProperties (exactly, to round-off, on its
         piecewise-linear interpolation). Keeping x0 + s instead shears the
-        thin rim-wall gap as the parachute's rim falls behind the mean: on
-        the coarse parachute the skewness rose 0.76 -> 3.0 in 4.6 ms;
-        corner points (wall and ends) stay at x0 + s;
+        thin rim-wall gap as the parachute's rim falls behind the mean
+        (docs/decisions/solver-history.md); corner points (wall and ends) stay at x0 + s;
       - inlet/outlet points slide radially (xi.n = 0) and axis points along
         the axis.
     The fluid points in between follow by a Laplacian of xi with the same
@@ -34,9 +33,8 @@ Description
     translation never goes through this variable-diffusivity solve. Like the
     standard ALE's, the operator is assembled on the current mesh; assembled
     on the reference mesh instead (which makes the mesh a function of the
-    membrane alone) the cytosol's non-orthogonality rose faster: 45.7 -> 63.1
-    deg against 58.3 in 5 ms of the coarse parachute. Camera and standard
-    ALE then give the same cytosol mesh (58.31 deg) on that run.
+    membrane alone) the cytosol's non-orthogonality rose faster
+    (docs/decisions/solver-history.md).
 
     The fluid velocity stays the lab-frame velocity: rbcFoam is quasi-steady
     Stokes (no ddt, no convection), so the mesh velocity enters nowhere; the

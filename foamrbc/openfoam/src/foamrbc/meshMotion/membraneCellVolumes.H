@@ -10,9 +10,9 @@ Description
     Why: the membrane points move with velocities interpolated from cell
     centres, which are not the divergence-free face fluxes; in the 67 nm
     membrane cells, where the elastic force and the pressure jump, the two
-    differ most. Without a constraint the rim of a parachute lost 80 % of its
-    membrane cell volume in 46 ms (det F 0.2) and the run stopped on a folded
-    cell; the isochoric elastic law does not resist it, nor can any isotropic
+    differ most. Without a constraint the rim of a parachute lost most of its
+    membrane cell volume and the run stopped on a folded cell
+    (docs/decisions/solver-history.md); the isochoric elastic law does not resist it, nor can any isotropic
     stress (the pressure absorbs it).
 
     How: after the points have moved, project them onto the constraints

@@ -12,31 +12,26 @@ Description
 
     Why: the points move with velocities interpolated from cell centres,
     which are not the divergence-free face fluxes. The volume the membrane
-    sweeps then differs from phi dt and the enclosed volume drifts: a red
-    cell gained ~2e-5 per step on the straight 8.5 um capillary and 2 to
-    3.6 % over the capillary transits, all of it taken back by the dilation
-    of conserveVolume. Most of it came from the hourglass damping and the
+    sweeps then differs from phi dt and the enclosed volume drifts, all of
+    it taken back by the dilation of conserveVolume. Most of it came from
+    the hourglass damping and the
     membrane cell volume projection, which move the surface points with no
     regard to the flow.
 
     Why modes, not faces: made to sweep its own flux, every outer face
     pins its points' normal motion to the flow, and the hourglass damping
-    can no longer act there. On capillary-1 (0.7 um mesh) the hourglass
-    mismatch grew to 54 nm in 0.2 s, L/D fell from 0.64 to 0.55 and the run
-    remeshed three times. Following every face of the membrane cells was
-    worse: inside the membrane the face fluxes carry a circulation the cell
-    velocities do not (at a parachute's rim 30 % of the translation's flux),
-    and the points that followed it sheared the membrane cells. The inner
+    can no longer act there: the hourglass mismatch grew and the shape
+    with it. Following every face of the membrane cells was worse: inside
+    the membrane the face fluxes carry a circulation the cell velocities do
+    not, and the points that followed it sheared the membrane cells. The inner
     surface is no constraint of its own: with the cells' volumes and the
     outer surface its fluxes are linearly dependent.
 
     Why one mode by default (RBC membraneFluxModes 1, the red cell's
-    volume): with four, the straight part of capillary-1 ran well
-    (hourglass mismatch 1.5 nm against 10, L/D steady), but where the cell
-    expands after the 6.5 um minimum the surface's spurious face fluxes
-    bent it: skewness 1.5 -> 4, five remeshes in 40 ms against one, L/D 7 %
-    below the interpolated motion's. With one mode L/D stays within 0.2 %
-    of the interpolated motion's there.
+    volume): with more, a straight capillary ran well, but where the cell
+    expands after a constriction the surface's spurious face fluxes bent
+    it; one mode follows the interpolated motion's shape there.
+    Measurements of all three: docs/decisions/solver-history.md.
 
     How: after the points have moved (and the hourglass damping), project
     the membrane points onto the constraints

@@ -87,9 +87,9 @@ Foam::scalar Foam::membraneHourglass::apply
 
     // Only the part of the mismatch that varies from point to point: where
     // the membrane bends on a graded or curved grid the cell maps disagree
-    // smoothly along it (a real shape, ~8 nm at the parachute's rim), and
-    // damping that flattened the rim (L/D +1.4 % at omega 0.5); a spike is
-    // its own neighbours' opposite
+    // smoothly along it (a real shape), and damping that flattened the rim
+    // (docs/decisions/solver-history.md); a spike is its own neighbours'
+    // opposite
     const labelListList& pointPoints = cells_.mesh().pointPoints();
     scalar worst = 0;
     pointField moved(x);

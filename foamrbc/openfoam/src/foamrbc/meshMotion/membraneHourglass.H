@@ -9,11 +9,10 @@ Description
     Why: F is the least-squares affine fit of a cell's points to their
     reference positions, so a quadrilateral meridian cell has two point
     patterns (8 coordinates, 6 affine parameters) that change neither F nor,
-    therefore, the stress: nothing resists them. On the camera run through
-    the straight 8.5 um capillary (coarse 0.7 um mesh) a single outer node at
-    the parachute's rim grew into a spike, 0.05 -> 0.2 um in 8 ms, the rim's
-    cells sheared to 85 deg non-orthogonality, and each remesh reset a shape
-    that had drifted: D swung 6.96 <-> 7.27 um.
+    therefore, the stress: nothing resists them. Undamped, a single outer
+    node at a parachute's rim grew into a spike, the rim's cells sheared
+    until the run remeshed, and each remesh reset a shape that had drifted
+    (measurements: docs/decisions/solver-history.md).
 
     How: after the points have moved, each membrane point moves a fraction
     omega towards the mean, over the membrane cells it belongs to, of the

@@ -448,8 +448,8 @@ Foam::tmp<Foam::surfaceScalarField> Foam::redCellSpecies::hemoglobinNonOrthCorre
     // value is the cell's own. The standard gradient would interpolate
     // between h in the cytosol and h = 0 in the membrane cells, so the cells
     // along the membrane would see a gradient ~ h/(2 dx) in a uniform field
-    // and the correction would move Hb along the membrane (measured: tetramer
-    // 5.2 -> 5.14..5.69 mol/m^3 in one smoke step).
+    // and the correction would move Hb along the membrane
+    // (docs/decisions/solver-history.md).
     const labelUList& own = mesh_.owner();
     const labelUList& nei = mesh_.neighbour();
     const vectorField& Sf = mesh_.Sf().primitiveField();
@@ -731,8 +731,8 @@ void Foam::redCellSpecies::subStep
         // sees no flux through the membrane-cytosol faces, and these faces
         // do not move with the fluid flux (membrane points move with
         // interpolated velocities, then the membrane-cell volume projection
-        // and the whole-cell dilation move them again): up to ~1.5 % of a
-        // cell's volume per smoke step. The cytosol is incompressible and
+        // and the whole-cell dilation move them again; its size:
+        // docs/decisions/solver-history.md). The cytosol is incompressible and
         // the membrane impermeable to Hb, so this volume change is the
         // mesh's, not the material's: subtracting h_P times the defect turns
         // the equation into the non-conservative form

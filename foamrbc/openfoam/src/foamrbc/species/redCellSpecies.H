@@ -49,8 +49,8 @@ Description
     1 ms. Split off, a transport step fills the cytosol's small free-O2
     capacity near the membrane and the gradient that drives the uptake
     collapses within the step ((1 um)^2/D ~ 1 ms), while the reactions would
-    have kept binding: over 30 ms of oxygen-6.5's throat the SO2 gained was
-    23 % short at dt 1e-3 s, 13 % at 5e-4, 6 % at 2.5e-4 (first order). Each
+    have kept binding: the SO2 gained falls short, first order in the step
+    (docs/decisions/solver-history.md). Each
     flow step is therefore split into equal species sub-steps of at most
     maxDeltaT (docs/rbcFoam.md "The species step"). A linearised-equilibrium
     buffer in the transport step instead overshot near saturation, where
