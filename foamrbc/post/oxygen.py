@@ -1,13 +1,13 @@
 """Oxygen in a species run, from the fields rbcFoam wrote: SO₂, PO₂ and the O₂ flux in the plasma.
 
-The definitions are rbcFoam's (``redCellSpecies::updateObservables``, docs/rbcFoam.md
+The definitions are rbcFoam's (``redCellSpecies::updateObservables``, docs/method/oxygen.md
 "Species columns"), recomputed here from the species themselves so that the report does not
 depend on the solver's derived ``SO2``/``PO2`` fields:
 
 * SO₂ of a cytosol cell = Σᵢ nᵢ hᵢ / (s Σᵢ hᵢ), hᵢ the hemoglobin species, nᵢ the O₂ each binds
   and s the sites per tetramer (the most any species binds, 4), as in the seed;
 * PO₂ = a/β, a the dissolved O₂ and β the mechanism's solubility (the one
-  :mod:`foamrbc.species_case` gives the solver);
+  :mod:`foamrbc.case.species` gives the solver);
 * the O₂ flux in the plasma, J = a (U − U_cell eₓ) − D_plasma ∇a: convection relative to the
   red cell the render is centred on, plus diffusion, with ∇a a least-squares gradient of the
   plasma cell values in the meridian plane.
@@ -23,7 +23,7 @@ import numpy as np
 from ..chemistry.mechanism import Mechanism
 from ..foam.fields import read_internal_field
 from ..mesh.measure import PolyMesh
-from ..species_case import mechanism_for
+from ..case.species import mechanism_for
 from .case_mesh import front_faces, meridian_coordinates
 from .reader import Results
 

@@ -31,19 +31,20 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__, layout
+from .. import __version__
+from ..scene import layout
 from ..errors import FoamrbcError
 from ..chemistry.units import MMHG_PA
 from ..foam.fields import read_internal_field
 from ..mesh.measure import PolyMesh
 from . import oxygen, plots, renders
-from .case_mesh import locate_time_dir, mesh_at
+from ..case.rbc_case import RbcCase
+from .case_mesh import mesh_at
 from .derived import derive, local_radius, window_bounds
 from .membrane_profile import outer_membrane_profiles
 from .reader import ProfileSet, Results, load
 from .results import results_path, sync_from_steps_csv
 from .schema import RESULTS_FILE
-from .steps_csv import steps_csv_path
 
 #: renders per case when no positions are asked for
 DEFAULT_RENDER_TIMES = 3
@@ -66,7 +67,7 @@ def case_results(case: Path) -> Results:
     """The case's results, up to date with its steps.csv; a clear refusal when there are none."""
     if not case.is_dir():
         raise FoamrbcError(f"{case}: no such case directory")
-    has_csv, has_h5 = steps_csv_path(case).is_file(), results_path(case).is_file()
+    has_csv, has_h5 = RbcCase(case).steps_csv.is_file(), results_path(case).is_file()
     if not (has_csv or has_h5):
         raise FoamrbcError(f"{case}: no results to report (neither {RESULTS_FILE} nor "
                            f"postProcessing/rbcFoam/steps.csv); run it first with `foamrbc run {case}`")
@@ -150,7 +151,7 @@ def render_case(results: Results, label: str, out_dir: Path, positions_m: list[f
         where = f"t = {profile.time_s * 1e3:.4g} ms, cells at x = {profile_position(profile) * 1e6:.2f} µm"
         x_range = view_range(results, profile)
         wall = _wall(results, x_range)
-        found = locate_time_dir(results.case, profile.source) if profile.source else None
+        found = RbcCase(results.case).locate_time(profile.source) if profile.source else None
         owner, time_dir = found if found else (results.case, None)
         try:
             if time_dir is not None and (time_dir / "U").is_file() and (time_dir / "p").is_file():
@@ -235,7 +236,7 @@ def render_oxygen(results: Results, label: str, out_dir: Path, positions_m: list
     constants: dict[Path, PolyMesh] = {}
     for i, profile in enumerate(oxygen_profiles(results, positions_m)):
         where = f"t = {profile.time_s * 1e3:.4g} ms, cells at x = {profile_position(profile) * 1e6:.2f} µm"
-        owner, time_dir = locate_time_dir(results.case, profile.source) or (results.case, results.case / profile.source)
+        owner, time_dir = RbcCase(results.case).locate_time(profile.source) or (results.case, results.case / profile.source)
         try:
             if owner not in constants:
                 constants[owner] = mesh_at(owner, None)
@@ -383,7 +384,7 @@ def write_report(cases: list[Path], out_dir: Path | None = None, positions_m: li
 <body>
 <h1>foamrbc report</h1>
 <p>{html.escape(', '.join(c.label for c in series))} &middot; written {now} by foamrbc {html.escape(__version__)}.
-Series from each case's <code>{RESULTS_FILE}</code> (layout: docs/results.md).</p>
+Series from each case's <code>{RESULTS_FILE}</code> (layout: docs/reference/results-h5.md).</p>
 <h2>Cases</h2>
 <table><tr>{''.join(f'<th>{html.escape(h)}</th>' for h in header)}</tr>
 {''.join(_case_row(c) for c in series)}

@@ -12,8 +12,8 @@ Description
     the template does not write have their default here, and only here
     (marked "default" below).
 
-    Measurements behind the values: docs/rbcFoam.md and
-    docs/decisions/solver-history.md.
+    Meanings: docs/reference/solver-controls.md; measurements behind the
+    values: docs/decisions/solver-history.md.
 \*---------------------------------------------------------------------------*/
 
 #ifndef foamrbc_rbcControls_H

@@ -3,7 +3,7 @@ Class
     Foam::rbcSolver
 
 Description
-    rbcFoam's state and the parts of its time step (docs/rbcFoam.md has the
+    rbcFoam's state and the parts of its time step (docs/method/ has the
     method): the fields, the membrane solid, the frame (fluidMeshMotion, run
     time selected), the membrane point constraints, the species, the
     controls (rbcControls) and the adaptive-step state.

@@ -4,7 +4,7 @@ Class
 
 Description
     The per-step record of rbcFoam: one CSV line per time step in
-    postProcessing/rbcFoam/steps.csv (columns documented in docs/rbcFoam.md).
+    postProcessing/rbcFoam/steps.csv (columns documented in docs/reference/steps-csv.md).
     Wedge quantities are scaled to the full revolution (x 2 pi/alpha).
     On a restart the file is appended to, after dropping lines later than the
     restart time, so the series has no duplicates.

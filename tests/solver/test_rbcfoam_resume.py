@@ -1,0 +1,179 @@
+"""A run killed with kill -9 and resumed ends with the same series as an uninterrupted run."""
+
+from __future__ import annotations
+
+import csv
+import os
+import re
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from foamrbc.case import make_case
+from foamrbc.cli import main
+from foamrbc.foam import build
+from foamrbc.run import set_aside_incomplete_times
+from foamrbc.scene import load_scene, resolve
+from foamrbc.case.rbc_case import RbcCase
+
+pytestmark = [pytest.mark.openfoam, pytest.mark.build,
+              pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
+
+STEPS = 6
+
+
+def _smoke_case(path, species=False):
+    raw = load_scene("smoke")
+    base_dir = raw.pop("_base_dir", None)
+    raw["time"].update({"end_s": STEPS * 1e-4, "dt_s": 1e-4, "max_dt_s": 1e-4, "adaptive": False,
+                        "write_interval_s": 1e-4})
+    if species:  # O2 and hemoglobin, the whole window permeable
+        raw["physics"] = {"species": True}
+        raw["oxygen"] = {"permeable_start_um": -20.0, "permeable_end_um": 20.0}
+    make_case(resolve(raw, base_dir=base_dir), path, progress=lambda *_: None)
+    return path
+
+
+def _rows(case):
+    return RbcCase(case).steps()
+
+
+def _run_killed_and_resumed(case):
+    """`foamrbc run` killed with kill -9 after 3 of the STEPS steps, then run again to the end."""
+    proc = subprocess.Popen([sys.executable, "-m", "foamrbc.cli", "run", str(case)], start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    steps_csv = case / "postProcessing" / "rbcFoam" / "steps.csv"
+    deadline = time.time() + 300
+    while time.time() < deadline:
+        if steps_csv.exists() and len(steps_csv.read_text().splitlines()) >= 4:  # header + 3 steps
+            break
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)  # the run loop and rbcFoam, mid-step
+    proc.wait()
+    done_before = len(_rows(case))
+    assert 3 <= done_before < STEPS
+
+    assert main(["run", str(case)]) == 0
+
+
+def test_killed_run_resumes_to_the_same_series(tmp_path):
+    build(progress=lambda *_: None)
+    whole = _smoke_case(tmp_path / "whole")
+    assert main(["run", str(whole)]) == 0
+    # the final state is written even where the end time is not a whole number of write
+    # intervals in floating point (6e-4 / 1e-4 = 5.999...)
+    written = [t for t, _ in RbcCase(whole).times()]
+    assert max(written) == pytest.approx(STEPS * 1e-4)
+
+    cut = _smoke_case(tmp_path / "cut")
+    _run_killed_and_resumed(cut)
+    a, b = _rows(whole), _rows(cut)
+    assert [float(r["time_s"]) for r in b] == pytest.approx([float(r["time_s"]) for r in a], rel=1e-9)
+    # Same series. Measured differences after the restart (smoke, 6 steps, cut after 3): position and
+    # L/D 5e-6 and 2e-6, cell velocity 2e-5, outlet pressure 1.7e-4 relative (before the mesh
+    # motion was solved to convergence: L/D 3.6e-5). Tightening the outer tolerances 100 times
+    # does not shrink them, so they are not the iteration tolerance: some solver state is not
+    # reproduced on restart (noted in docs/validation/verification.md). The bounds are those measurements x ~3.
+    bounds = {"centroid_x_m_0": 2e-5, "aspect_ratio_0": 1e-5, "velocity_x_m_s_0": 1e-4, "p_outlet_Pa": 5e-4}
+    for key, bound in bounds.items():
+        assert [float(r[key]) for r in b] == pytest.approx([float(r[key]) for r in a], rel=bound), key
+
+def test_killed_species_run_resumes_to_the_same_species_series(tmp_path):
+    build(progress=lambda *_: None)
+    whole = _smoke_case(tmp_path / "whole", species=True)
+    assert main(["run", str(whole)]) == 0
+    cut = _smoke_case(tmp_path / "cut", species=True)
+    _run_killed_and_resumed(cut)
+    a, b = _rows(whole), _rows(cut)
+    assert [float(r["time_s"]) for r in b] == pytest.approx([float(r["time_s"]) for r in a], rel=1e-9)
+    # The species restart from the written fields (a, the hemoglobin species, the balance in
+    # uniform/speciesBalance) exactly: a resting sphere stopped and restarted repeats SO2, PO2 and
+    # the membrane flux to 1e-11 (the ODE solver's sub-step estimate starts afresh). What differs
+    # here is the flow's restart (above: velocity, mesh motion 1e-5): measured after the restart
+    # SO2 3.0e-7, PO2 2.4e-6, O2 content 1.4e-7 relative; the bounds are those x ~3.
+    bounds = {"so2_0": 1e-6, "po2_Pa_0": 1e-5, "o2_content_mol": 5e-7}
+    for key, bound in bounds.items():
+        assert [float(r[key]) for r in b] == pytest.approx([float(r[key]) for r in a], rel=bound), key
+    # the O2 balance since the start, carried over the kill, still closes (measured 2e-13 in both)
+    assert max(abs(float(r["o2_balance_run"])) for r in b) < 1e-9
+
+
+def test_a_time_cut_short_is_set_aside_not_restarted_from(tmp_path):
+    case = _smoke_case(tmp_path / "case")
+    assert main(["run", str(case)]) == 0
+    last = RbcCase(case).latest_time()
+    u = last / "U"
+    u.write_text(u.read_text()[: len(u.read_text()) // 2])  # what a kill during the write leaves
+    assert set_aside_incomplete_times(case) == [last.name]
+    assert (case / "history" / f"incomplete-{last.name}" / "U").exists() and not last.exists()
+
+
+def test_a_time_whose_species_were_cut_short_is_set_aside(tmp_path):
+    # a kill while the species were written: U and p are complete, a hemoglobin field is not (or
+    # missing); restarting there would start that species afresh from the initial state
+    case = _smoke_case(tmp_path / "case", species=True)
+    assert main(["run", str(case)]) == 0
+    times = [d for t, d in RbcCase(case).times() if t > 0]
+    field = times[-1] / "H4_R"
+    field.write_text(field.read_text()[: len(field.read_text()) // 2])
+    (times[-2] / "a").unlink()
+    assert set_aside_incomplete_times(case) == [times[-1].name, times[-2].name]
+    assert times[-3].is_dir()
+
+
+
+def test_a_run_that_cannot_converge_is_remeshed_once_per_time(tmp_path):
+    # the seed's bottleneck entrance (bottleneck-camera at 538 um): the outer iterations diverged
+    # at every step size down to minDeltaT on a 66 deg cytosol; remeshed there, the run went on.
+    # The run loop does that once per time, only for adaptive steps cut to the minimum after at
+    # least one step, and never with remeshing off
+    from foamrbc.run.solver import SolverOutcome
+    from foamrbc.run.loop import _retry_on_a_fresh_mesh
+
+    case = tmp_path / "case"
+    for t in ("0", "0.25"):
+        (case / t).mkdir(parents=True)
+    scene = {"quality": {"remesh": True}}
+    stuck = SolverOutcome("diverged", 0.25, "outer iterations did not converge with deltaT = 1e-07 (minDeltaT reached)")
+    assert _retry_on_a_fresh_mesh(case, scene, stuck, last_remesh=None)
+    assert _retry_on_a_fresh_mesh(case, scene, stuck, last_remesh=0.1)
+    assert not _retry_on_a_fresh_mesh(case, scene, stuck, last_remesh=0.25)  # the fresh mesh did not help
+    assert not _retry_on_a_fresh_mesh(case, {"quality": {"remesh": False}}, stuck, last_remesh=None)
+    fixed = SolverOutcome("diverged", 0.25, "NaN or a runaway velocity with deltaT = 0.05 (adjustTimeStep off)")
+    assert not _retry_on_a_fresh_mesh(case, scene, fixed, last_remesh=None)
+    assert not _retry_on_a_fresh_mesh(case, scene, SolverOutcome("finished", 1.0, "end time reached"), None)
+    (case / "0.25").rmdir()  # nothing computed yet: the start itself will not go
+    assert not _retry_on_a_fresh_mesh(case, scene, stuck, last_remesh=None)
+
+
+def test_a_run_resumed_by_a_solver_with_other_columns_keeps_its_series(tmp_path):
+    # a case started by an rbcFoam that wrote fewer columns (here: without
+    # elastic_viscosity_factor, as before it existed) and resumed by this one: the kept lines are
+    # put under the new header by column name, nan where they had no value
+    build(progress=lambda *_: None)
+    case = _smoke_case(tmp_path / "smoke")
+    control = case / "system" / "controlDict"
+    full = control.read_text()
+    control.write_text(re.sub(r"\nendTime\s+[^;]+;", "\nendTime 0.0003;", full))
+    assert main(["run", str(case)]) == 0
+    steps_csv = case / "postProcessing" / "rbcFoam" / "steps.csv"
+    header, *lines = steps_csv.read_text().splitlines()
+    names = header.split(",")
+    drop = names.index("elastic_viscosity_factor")
+    old = [",".join(v for i, v in enumerate(line.split(",")) if i != drop) for line in [header, *lines]]
+    steps_csv.write_text("\n".join(old) + "\n")
+    before = [dict(zip(names, line.split(","))) for line in lines]
+
+    control.write_text(full)
+    shutil.rmtree(case / ".foamrbc", ignore_errors=True)  # the finished marker of the short run
+    assert main(["run", str(case)]) == 0
+    rows = _rows(case)
+    assert len(rows) == STEPS
+    for kept, row in zip(before, rows[:3]):
+        assert row["elastic_viscosity_factor"] == "nan"
+        assert all(row[k] == kept[k] for k in names if k != "elastic_viscosity_factor")
+    assert all(float(row["elastic_viscosity_factor"]) == 1.0 for row in rows[3:])
