@@ -24,9 +24,8 @@ Description
         in the standard ALE, x = x0 + s + xi_x, r = R(x) from the tabulated
         profile of constant/cameraProperties (exactly, to round-off, on its
         piecewise-linear interpolation). Keeping x0 + s instead shears the
-        thin rim-wall gap as the parachute's rim falls behind the mean: on
-        the coarse parachute the skewness rose 0.76 -> 3.0 in 4.6 ms;
-        corner points (wall and ends) stay at x0 + s;
+        thin rim-wall gap as the parachute's rim falls behind the mean
+        (docs/decisions/solver-history.md); corner points (wall and ends) stay at x0 + s;
       - inlet/outlet points slide radially (xi.n = 0) and axis points along
         the axis.
     The fluid points in between follow by a Laplacian of xi with the same
@@ -34,9 +33,8 @@ Description
     translation never goes through this variable-diffusivity solve. Like the
     standard ALE's, the operator is assembled on the current mesh; assembled
     on the reference mesh instead (which makes the mesh a function of the
-    membrane alone) the cytosol's non-orthogonality rose faster: 45.7 -> 63.1
-    deg against 58.3 in 5 ms of the coarse parachute. Camera and standard
-    ALE then give the same cytosol mesh (58.31 deg) on that run.
+    membrane alone) the cytosol's non-orthogonality rose faster
+    (docs/decisions/solver-history.md).
 
     The fluid velocity stays the lab-frame velocity: rbcFoam is quasi-steady
     Stokes (no ddt, no convection), so the mesh velocity enters nowhere; the
@@ -60,8 +58,7 @@ Description
 #ifndef foamrbc_cameraMeshMotion_H
 #define foamrbc_cameraMeshMotion_H
 
-#include "membraneMeshMotion.H"
-#include "redCellMeasures.H"
+#include "fluidMeshMotion.H"
 #include "vector2DField.H"
 
 namespace Foam
@@ -69,7 +66,7 @@ namespace Foam
 
 class cameraMeshMotion
 :
-    public membraneMeshMotion
+    public fluidMeshMotion
 {
     //- The capillary profile R(x) [m], x increasing
     scalarField profileX_, profileR_;
@@ -84,18 +81,30 @@ class cameraMeshMotion
     //- Camera position of the reference mesh
     scalar referencePosition_;
 
-    //- The bearing xi (cell values), from the reference mesh
-    volVectorField bearing_;
-
     //- Wall patches (fixed-value bearing) and end patches (slip)
     labelList wallPatches_;
 
+protected:
+
+    //- s: the membrane's mean axial displacement from the reference mesh
+    virtual scalar translation(const pointField& membranePositions) const;
+
+    //- The capillary's radius
+    virtual scalar wallRadius(scalar x) const
+    {
+        return capillaryRadius(x);
+    }
+
+    //- The bearing's normal value on the wall: the reference wall taken to
+    //  the capillary radius at the translated position
+    virtual void setWallDisplacement(scalar s);
+
 public:
 
-    //- The mesh motion of a case: cameraMeshMotion when
-    //  constant/cameraProperties says frame camera, else the standard ALE
-    static autoPtr<membraneMeshMotion> New(fvMesh& mesh, const membraneSolid& solid);
+    TypeName("camera");
 
+    //- Construct from constant/cameraProperties (the bearing xi is the
+    //  base's smoothed displacement)
     cameraMeshMotion
     (
         fvMesh& mesh,
@@ -119,7 +128,10 @@ public:
     scalar outletPosition(const pointField& points) const;
 
     //- Whether the window's outlet has reached the capillary's end
-    bool reachedEnd(const pointField& points) const;
+    virtual bool reachedEnd(const pointField& points) const;
+
+    //- The capillary's end, for the run's status
+    virtual string endReason() const;
 
     //- Largest relative change of the capillary radius over lab
     //  xStart <= x <= xEnd: (max R - min R)/max R on the profile table
@@ -140,12 +152,7 @@ public:
     //- Fill the camera entries of a step's record: m_c, U_c over the step
     //  from pointsStart, the window shift, and how far the membrane's step
     //  was from a rigid translation, for the current mesh
-    void record(stepInfo& info, const pointField& pointsStart, scalar dt) const;
-
-    //- New mesh points for the given membrane positions
-    virtual tmp<pointField> newPoints(const pointField& membranePositions);
-
-    virtual volVectorField& smoothedDisplacement() { return bearing_; }
+    virtual void record(stepInfo& info, const pointField& pointsStart, scalar dt) const;
 };
 
 } // End namespace Foam

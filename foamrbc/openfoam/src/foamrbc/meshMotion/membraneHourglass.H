@@ -9,11 +9,10 @@ Description
     Why: F is the least-squares affine fit of a cell's points to their
     reference positions, so a quadrilateral meridian cell has two point
     patterns (8 coordinates, 6 affine parameters) that change neither F nor,
-    therefore, the stress: nothing resists them. On the camera run through
-    the straight 8.5 um capillary (coarse 0.7 um mesh) a single outer node at
-    the parachute's rim grew into a spike, 0.05 -> 0.2 um in 8 ms, the rim's
-    cells sheared to 85 deg non-orthogonality, and each remesh reset a shape
-    that had drifted: D swung 6.96 <-> 7.27 um.
+    therefore, the stress: nothing resists them. Undamped, a single outer
+    node at a parachute's rim grew into a spike, the rim's cells sheared
+    until the run remeshed, and each remesh reset a shape that had drifted
+    (measurements: docs/decisions/solver-history.md).
 
     How: after the points have moved, each membrane point moves a fraction
     omega towards the mean, over the membrane cells it belongs to, of the
@@ -30,21 +29,31 @@ Description
 #ifndef foamrbc_membraneHourglass_H
 #define foamrbc_membraneHourglass_H
 
-#include "membraneCellVolumes.H"
+#include "membraneConstraint.H"
 
 namespace Foam
 {
 
 class membraneHourglass
+:
+    public membraneConstraint
 {
     const membraneCellVolumes& cells_;
+
+    //- Reference positions of the points (membraneSolid::referencePoints)
+    const pointField& X_;
 
     //- Fraction of the mismatch removed per step (0: off)
     scalar omega_;
 
 public:
 
-    membraneHourglass(const membraneCellVolumes& cells, scalar omega);
+    membraneHourglass
+    (
+        const membraneCellVolumes& cells,
+        const pointField& referencePoints,
+        scalar omega
+    );
 
     bool active() const { return omega_ > 0; }
 
@@ -55,8 +64,15 @@ public:
     (
         pointField& x,
         const pointField& X,
-        const membraneMeshMotion& motion
+        const fluidMeshMotion& motion
     ) const;
+
+    //- As a constraint of the step: the points' reference positions, and
+    //  the mismatch in info.membraneHourglass
+    virtual void apply(pointField& x, const membraneStep& step, stepInfo& info) const
+    {
+        info.membraneHourglass = apply(x, X_, step.motion);
+    }
 };
 
 } // End namespace Foam

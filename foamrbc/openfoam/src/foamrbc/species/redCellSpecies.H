@@ -4,7 +4,7 @@ Class
 
 Description
     Dissolved O2 and hemoglobin in rbcFoam (constant/speciesProperties; see
-    docs/rbcFoam.md "Oxygen and hemoglobin").
+    docs/method/oxygen.md).
 
     Fields: dissolved O2 `a` [mol/m^3] in every zone; the hemoglobin species
     of the mechanism (constant/hemoglobinKinetics: H0_T .. H4_R) [mol/m^3]
@@ -25,7 +25,7 @@ Description
        on faces between two cells of the same cytosol and nothing (no
        diffusion, no convection) through any other face: no Hb crosses the
        membrane. Two consequences are handled so that a uniform Hb field
-       stays uniform (docs/rbcFoam.md "Oxygen"): the membrane-cytosol faces
+       stays uniform (docs/method/oxygen.md "Transport"; docs/decisions/oxygen.md): the membrane-cytosol faces
        do not move exactly with the fluid, so the cytosol cells' volume
        change is not matched by the Hb fluxes; Hb takes the non-conservative
        form (minus h_P times that mismatch: the volume change is the mesh's)
@@ -49,10 +49,10 @@ Description
     1 ms. Split off, a transport step fills the cytosol's small free-O2
     capacity near the membrane and the gradient that drives the uptake
     collapses within the step ((1 um)^2/D ~ 1 ms), while the reactions would
-    have kept binding: over 30 ms of oxygen-6.5's throat the SO2 gained was
-    23 % short at dt 1e-3 s, 13 % at 5e-4, 6 % at 2.5e-4 (first order). Each
+    have kept binding: the SO2 gained falls short, first order in the step
+    (docs/decisions/solver-history.md). Each
     flow step is therefore split into equal species sub-steps of at most
-    maxDeltaT (docs/rbcFoam.md "The species step"). A linearised-equilibrium
+    maxDeltaT (docs/method/oxygen.md "Species sub-steps"). A linearised-equilibrium
     buffer in the transport step instead overshot near saturation, where
     binding is slow (few free sites): PO2 rose above the alveolar 100 mmHg.
 
