@@ -28,6 +28,7 @@ from foamrbc.scene import layout
 from foamrbc.case import make_case
 from foamrbc.cli import main as cli
 from foamrbc.post.derived import mean_plasma_velocity, poiseuille_resistance, window_ends
+from foamrbc.post.summary import sections  # the study table's sections too
 from foamrbc.case.steps import solver_wall_time
 from foamrbc.run.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
@@ -47,35 +48,6 @@ def transit_case(case: Path, scene_name: str, size_um: float, max_dt: float) -> 
     scene = resolve(raw, base_dir=base_dir)
     make_case(scene, case, progress=lambda *_: None)
     return scene
-
-
-def sections(profile, x_min_um: float, x_max_um: float, settled_um: float) -> list[tuple[str, float, float]]:
-    """(label, from, to) in um: the straight stretch before R(x) first varies (from ``settled_um``,
-    past the start-up), each local extremum of R (+-5 um about it, or, for a plateau such as a
-    bottleneck's throat, the plateau less 20 um at each end) and the straight stretch after."""
-    x = np.arange(x_min_um, x_max_um, 0.5)
-    r = np.array([profile.radius(v * UM) for v in x]) / UM
-    varying = np.flatnonzero(np.abs(np.diff(r)) > 1e-6)
-    out = []
-    if varying.size:
-        start = x[varying[0]]
-        out.append((f"{2 * r[0]:.1f} um straight", settled_um, start - 40))
-        i, last = varying[0] + 1, varying[-1]
-        while i <= last:
-            if (r[i] - r[i - 1]) * (r[i + 1] - r[i]) <= 0 and r[i] != r[i - 1]:
-                kind = "minimum" if r[i] < r[i - 1] else "maximum"
-                plateau = np.flatnonzero(np.abs(r - r[i]) < 1e-3)
-                plateau = plateau[(plateau >= i) & (plateau <= i + np.argmax(np.abs(r[i:] - r[i]) >= 1e-3))]
-                lo, hi = x[plateau[0]], x[plateau[-1]]
-                if hi - lo > 50:
-                    out.append((f"{2 * r[i]:.1f} um {kind} {lo:.0f}-{hi:.0f}", lo + 20, hi - 20))
-                else:
-                    out.append((f"{2 * r[i]:.1f} um {kind} at {x[i]:.0f}", x[i] - 5, x[i] + 5))
-                i = plateau[-1] + 1
-            else:
-                i += 1
-        out.append((f"{2 * r[-1]:.1f} um after", x[last] + 20, x[last] + 80))
-    return out
 
 
 def summary(case: Path, scene: dict) -> None:

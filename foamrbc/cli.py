@@ -15,6 +15,8 @@ typical use:
   foamrbc make-case capillary-1 -o runs/c1
   foamrbc run runs/c1                     build the solver if needed, run, resume
   foamrbc doctor                          what OpenFOAM, build and Python deps were found
+  foamrbc sweep study.yaml -o runs/study  a study: one case per combination of swept keys, on Dask
+  foamrbc report runs/study               the study's table against the swept keys
 
 A SCENE is a built-in name (see `foamrbc scenes`) or a YAML file; every key has
 a default from the seed paper (Mauroy, "Following red blood cells in a
@@ -72,8 +74,81 @@ def _cmd_doctor(args) -> int:
     return doctor()
 
 
+SWEEP_HELP = """\
+Run a study: one case per combination of the swept scene keys, on Dask distributed.
+
+SWEEP.yaml names a base scene (built-in or a file) and the keys to vary:
+
+  sweep: radius-velocity
+  base: smoke
+  set: {time.end_s: 0.0004}                           # the same in every case
+  vary:
+    capillary.radius_um: [3.0, 3.5, 4.0]              # a list
+    flow.mean_velocity_m_s: {log: [2e-4, 2e-3], n: 4} # or {linear: [a, b], n: N}
+    zip: {time.dt_s: [1e-4, 5e-5], time.max_dt_s: [1e-4, 5e-5]}   # keys that change together
+
+Every combination is validated as a scene before anything runs (exit code 2, naming the key, the
+value and the combination). Cases go to DIR/cases/NAME (NAME from the values); the table to
+DIR/study.parquet (pandas.read_parquet). Running it again skips finished cases, resumes
+interrupted ones and leaves failed ones (their reason is in the table) unless --retry-failed.
+Workers: a LocalCluster of one single-threaded worker per core (--workers N), a running Dask
+scheduler (--scheduler tcp://HOST:PORT), or SLURM/PBS jobs (--cluster slurm|pbs, dask-jobqueue).
+Reference: docs/reference/sweep.md.
+"""
+
+
+def _cmd_sweep(args) -> int:
+    from .study import load_sweep
+
+    sweep = load_sweep(args.sweep)
+    spec = None
+    if args.cluster:
+        from .study.hpc import JobSpec
+
+        spec = JobSpec(args.cluster, jobs=args.jobs, walltime=args.walltime, memory=args.memory, queue=args.queue,
+                       account=args.account, prologue=args.prologue or [], extra_directives=args.job_extra or [])
+    if args.print_job_script:
+        if spec is None:
+            print("foamrbc: error: --print-job-script needs --cluster slurm|pbs", file=sys.stderr)
+            return 2
+        from .study.hpc import job_script
+
+        print(job_script(spec))
+        return 0
+    if args.check:
+        print(f"study {sweep.name}: {len(sweep.combinations)} valid cases over {', '.join(sweep.keys)}")
+        for c in sweep.combinations:
+            print(f"  {c.name}")
+        return 0
+    if args.output is None:
+        print("foamrbc: error: -o DIR is required (the study folder)", file=sys.stderr)
+        return 2
+    from .study.execute import run_study
+
+    cluster = None
+    if spec is not None:
+        from .study.hpc import start_cluster
+
+        cluster = start_cluster(spec)
+    try:
+        outcome = run_study(sweep, args.output, scheduler=args.scheduler, workers=args.workers, cluster=cluster,
+                            retry_failed=args.retry_failed, restart=args.restart)
+    finally:
+        if cluster is not None:
+            cluster.close()
+    return 1 if outcome.failed else 0
+
+
 def _cmd_report(args) -> int:
     from .post.report import write_report
+    from .study.execute import is_study
+
+    if len(args.cases) == 1 and is_study(Path(args.cases[0])):
+        from .study.report import write_study_report
+
+        index = write_study_report(Path(args.cases[0]), args.output)
+        print(f"report: {index}")
+        return 0
 
     positions = [x * 1e-6 for x in args.at] if args.at else None
     index = write_report([Path(c) for c in args.cases], args.output, positions_m=positions)
@@ -115,8 +190,33 @@ def parser() -> argparse.ArgumentParser:
     s = sub.add_parser("doctor", help="report OpenFOAM, the solver build and the Python dependencies")
     s.set_defaults(func=_cmd_doctor)
 
-    s = sub.add_parser("report", help="figures and renders of one or more cases (HTML)")
-    s.add_argument("cases", nargs="+", metavar="CASE", help="one or more cases (compared on shared axes)")
+    s = sub.add_parser("sweep", help="a study: every combination of swept scene keys as a case, run on Dask",
+                       description=SWEEP_HELP, formatter_class=argparse.RawDescriptionHelpFormatter)
+    s.add_argument("sweep", metavar="SWEEP.yaml", help="the sweep file (base scene and keys to vary)")
+    s.add_argument("-o", "--output", type=Path, metavar="DIR", help="the study folder (made, or resumed)")
+    s.add_argument("--check", action="store_true", help="validate every combination and list the cases; run nothing")
+    s.add_argument("--workers", type=int, metavar="N", help="LocalCluster workers (default: one per core)")
+    s.add_argument("--scheduler", metavar="ADDRESS", help="a running Dask scheduler, e.g. tcp://10.0.0.1:8786 "
+                   "(its workers must see DIR at the same path)")
+    s.add_argument("--retry-failed", action="store_true", help="run the cases that failed before again")
+    s.add_argument("--restart", action="store_true", help="delete the study's cases and run them all again")
+    hpc = s.add_argument_group("HPC (dask-jobqueue): one batch job per worker, one core each")
+    hpc.add_argument("--cluster", choices=("slurm", "pbs"), help="start the workers as SLURM or PBS jobs")
+    hpc.add_argument("--jobs", type=int, default=4, metavar="N", help="worker jobs to ask for (default 4)")
+    hpc.add_argument("--walltime", default="04:00:00", help="wall time of each job (default 04:00:00)")
+    hpc.add_argument("--memory", default="4GB", help="memory of each job (default 4GB)")
+    hpc.add_argument("--queue", help="partition (SLURM) or queue (PBS)")
+    hpc.add_argument("--account", help="account/project to charge")
+    hpc.add_argument("--prologue", action="append", metavar="LINE",
+                     help="a shell line run before the worker starts, e.g. 'module load openfoam' (repeatable)")
+    hpc.add_argument("--job-extra", action="append", metavar="DIRECTIVE",
+                     help="an extra #SBATCH/#PBS directive, e.g. '--constraint=cpu' (repeatable)")
+    hpc.add_argument("--print-job-script", action="store_true", help="print the job script and exit")
+    s.set_defaults(func=_cmd_sweep)
+
+    s = sub.add_parser("report", help="figures and renders of one or more cases, or of a study (HTML)")
+    s.add_argument("cases", nargs="+", metavar="CASE",
+                   help="one or more cases (compared on shared axes), or one study folder (foamrbc sweep -o DIR)")
     s.add_argument("-o", "--output", type=Path, default=None, metavar="DIR",
                    help="report folder (default: CASE/report for one case, ./report for several)")
     s.add_argument("--at", type=float, nargs="+", metavar="X_UM",

@@ -15,6 +15,10 @@ _CHECKOUT = Path(__file__).resolve().parent.parent
 
 
 def _package_dir(package: str, checkout_folder: str) -> Path:
+    # a source tree reads its own folders, even where another checkout is installed in editable
+    # mode (whose foamrbc.scenes would point at that other checkout's cases/)
+    if (_CHECKOUT / "setup.py").is_file() and (_CHECKOUT / checkout_folder).is_dir():
+        return _CHECKOUT / checkout_folder
     try:
         return Path(str(resources.files(package)))
     except ModuleNotFoundError:

@@ -33,6 +33,9 @@ REMESH_LOG_HEADER = "time_s,cells_before,cells_after,seconds,archive,resampled,r
 HISTORY = Path("history")
 STATE = Path(".foamrbc")
 FINISHED = STATE / "finished"
+FAILED = STATE / "failed"
+#: what make-case writes last: a case without it was cut short while being made
+CASE_SUMMARY = Path("case-summary.json")
 #: significant digits of the fields foamrbc writes into a case: the template's writePrecision,
 #: so that a field foamrbc wrote reads back as one rbcFoam would have written
 FIELD_DIGITS = 15
@@ -262,6 +265,25 @@ class RbcCase:
     def mark_finished(self, text: str) -> None:
         (self.path / STATE).mkdir(exist_ok=True)
         (self.path / FINISHED).write_text(text.rstrip("\n") + "\n")
+
+    def is_made(self) -> bool:
+        """make-case completed (it writes ``case-summary.json`` last)."""
+        return self.is_case() and (self.path / CASE_SUMMARY).is_file()
+
+    def failure(self) -> str | None:
+        """Why the last run of the case failed, as recorded by :meth:`mark_failed` (``foamrbc sweep``), or None."""
+        marker = self.path / FAILED
+        return marker.read_text().strip() if marker.is_file() else None
+
+    def mark_failed(self, reason: str) -> None:
+        """Record why a run failed (written to a temporary file and renamed: never half a reason)."""
+        (self.path / STATE).mkdir(parents=True, exist_ok=True)
+        tmp = self.path / (str(FAILED) + ".writing")
+        tmp.write_text(reason.rstrip("\n") + "\n")
+        tmp.replace(self.path / FAILED)
+
+    def clear_failure(self) -> None:
+        (self.path / FAILED).unlink(missing_ok=True)
 
     def discard_results(self) -> None:
         """Back to the state make-case left: every time after 0 and every result removed."""

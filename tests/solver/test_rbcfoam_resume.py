@@ -112,6 +112,18 @@ def test_a_time_cut_short_is_set_aside_not_restarted_from(tmp_path):
     assert (case / "history" / f"incomplete-{last.name}" / "U").exists() and not last.exists()
 
 
+def test_a_time_cut_before_its_internal_field_is_set_aside(tmp_path):
+    # a kill right after a field's header was written (found by the killed sweep of
+    # tests/solver/test_study_sweep.py): the file parses, but has no internalField
+    case = _smoke_case(tmp_path / "case")
+    assert main(["run", str(case)]) == 0
+    last = RbcCase(case).latest_time()
+    p = last / "p"
+    p.write_text(p.read_text().split("internalField")[0])
+    assert set_aside_incomplete_times(case) == [last.name]
+    assert main(["run", str(case)]) == 0
+
+
 def test_a_time_whose_species_were_cut_short_is_set_aside(tmp_path):
     # a kill while the species were written: U and p are complete, a hemoglobin field is not (or
     # missing); restarting there would start that species afresh from the initial state
