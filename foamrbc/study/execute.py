@@ -296,7 +296,7 @@ def run_study(sweep: Sweep, study: Path, *, scheduler: str | None = None, worker
                     bar.update(1)
                 bar.set_postfix_str(f"done {len(outcome.finished) + len(outcome.skipped)}, running "
                                     f"{_running(client, {f.key for f in pending} & keys)}, "
-                                    f"failed {len(outcome.failed)}")
+                                    f"failed {len(outcome.failed)}", refresh=sys.stderr.isatty())
             bar.close()
         finally:
             client.close()
