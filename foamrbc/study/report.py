@@ -2,7 +2,8 @@
 
 One figure per summary quantity that has a number for at least one case: the quantity against the
 first swept key (x axis, logarithmic when its values span more than a decade), one line per
-combination of the other swept keys. Failed cases are listed with their reasons, not drawn.
+combination of the other swept keys. Only finished cases are drawn; failed ones are listed with
+their reasons.
 The page ``DIR/report/index.html`` shows the figures and the whole table.
 """
 
@@ -60,7 +61,7 @@ def figure(frame, keys: list[str], column: str, label: str, title: str):
 
     x_key, others = keys[0], keys[1:]
     fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
-    ok = frame[frame["state"] != "failed"]
+    ok = frame[frame["state"] == "finished"]  # an interrupted case's numbers are not its result
     groups = ok.groupby(others, sort=False, dropna=False) if others else [((), ok)]
     for values, group in groups:
         values = values if isinstance(values, tuple) else (values,)
