@@ -2,7 +2,8 @@
 # foamrbc set-up: OpenFOAM (Debian's package), a Python virtual environment in .venv,
 # foamrbc's compiled OpenFOAM code; then either the default scene end to end or the tests.
 #
-#   bash setup.sh            install, then make, run and report the default scene (runs/smoke)
+#   bash setup.sh            install, then make, run and report the default scene (runs/parachute:
+#                            a seed cell carried into its parachute shape, about two minutes)
 #   bash setup.sh --test     install, then run the test suite (what CI runs)
 #   bash setup.sh --no-run   install only
 #
@@ -19,7 +20,7 @@ case "${1:-}" in
   *) echo "setup.sh: unknown option '$1' (try --help)" >&2; exit 2 ;;
 esac
 
-DEFAULT_SCENE=smoke
+DEFAULT_SCENE=parachute
 # OpenFOAM itself; the libraries gmsh's and VTK's wheels load; tar/bzip2 for the source headers
 APT_PACKAGES="openfoam libopenfoam dpkg-dev bzip2 libgl1 libglu1-mesa libxrender1 libxcursor1 libxft2 libxinerama1 libosmesa6"
 
