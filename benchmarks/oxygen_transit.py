@@ -19,38 +19,21 @@ import numpy as np
 from foamrbc.case import make_case
 from foamrbc.cli import main as cli
 from foamrbc.post import load
-from foamrbc.case.rbc_case import time_directories
+from foamrbc.case.rbc_case import RbcCase
 from foamrbc.post.case_mesh import mesh_at
 from foamrbc.post.oxygen import (case_mechanism, front_face_centres, hemoglobin_saturation, middle_cell,
                                  read_species_fields)
+from foamrbc.post.summary import crossing
 from foamrbc.scene import load_scene
 
 UM = 1e-6
-
-
-def crossing(x: np.ndarray, y: np.ndarray, level: float) -> float | None:
-    """The first x where y reaches level (linear between the recorded steps), or None."""
-    above = np.nonzero(y >= level)[0]
-    if not len(above):
-        return None
-    i = above[0]
-    if i == 0:
-        return float(x[0])
-    return float(np.interp(level, [y[i - 1], y[i]], [x[i - 1], x[i]]))
-
-
-def written_times(case: Path) -> list[tuple[float, Path, Path]]:
-    """(time, case or remesh archive, time directory) of every written time, the remeshes' archives
-    (``history/remesh-N``, each a case of its own) included, in time order."""
-    cases = [case, *sorted((case / "history").glob("remesh-*"))] if (case / "history").is_dir() else [case]
-    return sorted(((t, c, d) for c in cases for t, d in time_directories(c) if t > 0), key=lambda item: item[0])
 
 
 def lowest_saturation(case: Path, results, k: int, near_x: float | None = None) -> str:
     """Where cell k's SO2 is lowest at the last time with species fields written, or at the written
     time when its centroid was nearest ``near_x`` [m]."""
     mech = case_mechanism(results)
-    candidates = list(reversed(written_times(case)))
+    candidates = list(reversed(RbcCase(case).all_times()))
     if near_x is not None:
         t, x = results.steps["time_s"], results.cells["centroid_x_m"][:, k]
         candidates.sort(key=lambda item: abs(np.interp(item[0], t, x) - near_x))
