@@ -117,5 +117,9 @@ def test_remeshing_that_does_not_restore_quality_stops_with_the_reason(tmp_path,
     err = capsys.readouterr().err
     assert "after a single step 3 times in a row" in err and "Everything computed so far is kept" in err
     # three requests, each one step after the last: the first two were remeshed, the third stops
-    with open(case / "postProcessing" / "rbcFoam" / "remeshes.csv") as f:
-        assert len(f.read().splitlines()) - 1 == 2
+    remeshes = RbcCase(case).remeshes()
+    assert len(remeshes) == 2
+    # results.h5 records both, as remeshes.csv does
+    from foamrbc.post import load
+
+    assert load(case).remesh_events == [(r.time_s, r.reason) for r in remeshes]
