@@ -114,7 +114,7 @@ def test_a_time_cut_short_is_set_aside_not_restarted_from(tmp_path):
 
 def test_a_time_cut_before_its_internal_field_is_set_aside(tmp_path):
     # a kill right after a field's header was written (found by the killed sweep of
-    # tests/solver/test_study_sweep.py): the file parses, but has no internalField
+    # tests/solver/test_sweep_run.py): the file parses, but has no internalField
     case = _smoke_case(tmp_path / "case")
     assert main(["run", str(case)]) == 0
     last = RbcCase(case).latest_time()
