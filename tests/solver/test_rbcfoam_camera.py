@@ -268,10 +268,11 @@ def test_camera_run_stopped_and_resumed_matches_an_uninterrupted_one(tmp_path):
 
     parts = tmp_path / "parts"
     make_case(_narrowing_scene(steps * dt, dt, 3 * dt), parts, progress=lambda *_: None)
-    RbcCase(parts).control_dict["endTime"] = 3 * dt
+    control = RbcCase(parts).control_dict
+    control["endTime"] = 3 * dt
     run_program("rbcFoam", parts, env=built_env())
     assert len(_rows(parts)) == 3
-    control.write_text(text)
+    control["endTime"] = steps * dt
     run_program("rbcFoam", parts, env=built_env(), log_name="log.rbcFoam.1")
 
     a, b = _rows(whole), _rows(parts)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import csv
 import os
 import shutil
 import signal

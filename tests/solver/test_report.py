@@ -28,6 +28,7 @@ from foamrbc.post.renders import SideView, membrane_coloured, render_cells
 from foamrbc.post.report import write_report
 from foamrbc.post.results import sync_from_steps_csv
 from foamrbc.scene import load_scene
+from foamrbc.case.rbc_case import RbcCase
 from test_results import short_smoke_run, step_line, write_csv
 
 #: a PNG whose pixel standard deviation (0..1 scale) is below this is blank
@@ -414,8 +415,6 @@ def test_a_written_time_moved_by_a_remesh_is_found_in_its_archive(tmp_path):
     """A remesh moves the times before it into history/remesh-N (a case of its own): renders of
     such a time must read it, and the mesh, from there; the case's own copy wins (a remesh time
     is in both, remapped in the case)."""
-    from foamrbc.case.rbc_case import RbcCase
-
     locate_time_dir = RbcCase(tmp_path).locate_time
 
     for d in ("0.5", "history/remesh-1/0.2", "history/remesh-2/0.5", "history/remesh-2/0.4"):

@@ -26,6 +26,7 @@ from foamrbc.post.results import ResultsWriter, _transaction, results_path, sync
 from foamrbc.post.schema import split_column, units_of
 from foamrbc.case.steps import read_steps_csv, steps_csv_path
 from foamrbc.scene import load_scene
+from foamrbc.case.rbc_case import RbcCase
 
 HEADER = ("time_s,dt_s,p_inlet_Pa,p_outlet_Pa,flow_rate_m3_s,resistance_Pa_s_m3,max_non_orthogonality_deg,"
           "max_skewness,outer_iterations,velocity_change,pressure_residual,momentum_residual,wall_time_s,centroid_x_m_0,"

@@ -39,7 +39,10 @@ def test_the_wheel_lists_makes_and_runs_the_smoke_scene(tmp_path):
     wheel = next((tmp_path / "dist").glob("foamrbc-*.whl"))
     names = zipfile.ZipFile(wheel).namelist()
     scenes = sorted(p.stem for p in (REPO / "cases").glob("*.yaml"))
-    assert sorted(Path(n).stem for n in names if n.startswith("foamrbc/scenes/") and n.endswith(".yaml")) == scenes
+    shipped = [Path(n) for n in names if n.startswith("foamrbc/scenes/") and n.endswith(".yaml")]
+    assert sorted(p.stem for p in shipped if p.parent.name == "scenes") == scenes
+    sweeps = sorted(p.stem for p in (REPO / "cases" / "sweeps").glob("*.yaml"))
+    assert sorted(p.stem for p in shipped if p.parent.name == "sweeps") == sweeps
     for template in (REPO / "templates").rglob("*"):
         rel = template.relative_to(REPO / "templates")
         if template.is_file() and rel.parts[0] in ("0", "constant", "system"):

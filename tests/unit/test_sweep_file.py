@@ -3,7 +3,6 @@ what is allowed, and a bad combination is refused before anything is made or run
 
 from __future__ import annotations
 
-import math
 import textwrap
 from pathlib import Path
 
