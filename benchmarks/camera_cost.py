@@ -27,7 +27,6 @@ from foamrbc.case import make_case
 from foamrbc.cli import main as cli
 from foamrbc.foam import build
 from foamrbc.case.steps import solver_wall_time
-from foamrbc.run.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
 from foamrbc.case.rbc_case import RbcCase
 
@@ -83,7 +82,7 @@ def main() -> int:
             rows = steps_of(case)
             measured[frame] = {
                 "cells": cells, "steps": len(rows), "wall": travel_rate(rows)[1],
-                "remeshes": remesh_count(case),
+                "remeshes": RbcCase(case).remesh_count(),
                 "outer": sum(int(float(r["outer_iterations"])) for r in rows) / len(rows),
                 "ld": float(rows[-1]["aspect_ratio_0"]), "travel": travel_rate(rows)[0],
             }

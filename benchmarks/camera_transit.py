@@ -30,7 +30,6 @@ from foamrbc.cli import main as cli
 from foamrbc.post.derived import mean_plasma_velocity, poiseuille_resistance, window_ends
 from foamrbc.post.summary import sections  # the study table's sections too
 from foamrbc.case.steps import solver_wall_time
-from foamrbc.run.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
 from foamrbc.case.rbc_case import RbcCase
 
@@ -66,7 +65,7 @@ def summary(case: Path, scene: dict) -> None:
     excess = col("resistance_Pa_s_m3") - poiseuille_resistance(scene, inlet, outlet)
     u_mean = mean_plasma_velocity(scene, col("flow_rate_m3_s"), x * UM)
     wall = solver_wall_time(rows)
-    remeshes = remesh_count(case)
+    remeshes = RbcCase(case).remesh_count()
     print(f"{case}: {len(rows)} steps to t = {rows[-1]['time_s']} s, x {x[0]:.1f} -> {x[-1]:.1f} um, "
           f"{remeshes} remeshes, rbcFoam wall {wall:.0f} s ({wall / ((x[-1] - x[0]) / 100):.0f} s per 100 um)")
     for k, (volume, correction) in enumerate(zip(volumes, corrections)):

@@ -20,7 +20,6 @@ from pathlib import Path
 from foamrbc.scene import layout
 from foamrbc.case import make_case
 from foamrbc.cli import main as foamrbc
-from foamrbc.run.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
 from foamrbc.case.rbc_case import RbcCase
 
@@ -48,7 +47,7 @@ def run(root: Path, size: float, max_dt: float, end: float, at: float) -> dict:
     u_mean = q / (math.pi * radius**2)
     t_back = float(last["time_s"]) - 5e-3
     earlier = min(rows, key=lambda r: abs(float(r["time_s"]) - t_back))
-    return {"exit": code, "wall": wall, "steps": len(rows), "remeshes": remesh_count(case),
+    return {"exit": code, "wall": wall, "steps": len(rows), "remeshes": RbcCase(case).remesh_count(),
             "ld": float(last["aspect_ratio_0"]), "ld_5ms_before": float(earlier["aspect_ratio_0"]),
             "u_ratio": float(last["velocity_x_m_s_0"]) / u_mean,
             "resistance_ratio": float(last["resistance_Pa_s_m3"]) / poiseuille,

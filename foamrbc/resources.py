@@ -3,7 +3,8 @@
 Both sit at the repository's top level (``cases/``, ``templates/``), where the product's layout
 puts them, and are installed as the packages ``foamrbc.scenes`` and ``foamrbc.templates``
 (``setup.py`` maps the folders), so an installed wheel makes cases as a checkout does. A source
-tree imported without installing (``PYTHONPATH=checkout``) reads the folders themselves.
+tree (``setup.py`` beside the package) reads its own folders, installed or not, even where another
+checkout is installed in editable mode.
 """
 
 from __future__ import annotations
@@ -15,14 +16,9 @@ _CHECKOUT = Path(__file__).resolve().parent.parent
 
 
 def _package_dir(package: str, checkout_folder: str) -> Path:
-    # a source tree reads its own folders, even where another checkout is installed in editable
-    # mode (whose foamrbc.scenes would point at that other checkout's cases/)
     if (_CHECKOUT / "setup.py").is_file() and (_CHECKOUT / checkout_folder).is_dir():
         return _CHECKOUT / checkout_folder
-    try:
-        return Path(str(resources.files(package)))
-    except ModuleNotFoundError:
-        return _CHECKOUT / checkout_folder
+    return Path(str(resources.files(package)))
 
 
 def scenes_dir() -> Path:

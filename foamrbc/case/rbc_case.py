@@ -23,7 +23,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FoamrbcError
-from .steps import read_step_dicts
+from .steps import read_last_step, read_step_dicts
 
 POST = Path("postProcessing") / "rbcFoam"
 STEPS_CSV = POST / "steps.csv"
@@ -188,8 +188,7 @@ class RbcCase:
         return read_step_dicts(self.steps_csv)
 
     def last_step(self) -> dict[str, float] | None:
-        rows = self.steps()
-        return rows[-1] if rows else None
+        return read_last_step(self.steps_csv)
 
     def step_count(self) -> int:
         return len(self.steps())

@@ -60,6 +60,23 @@ def read_steps_csv(path: Path | str) -> tuple[list[str], list[list[float]]]:
     return header, rows
 
 
+def read_last_step(path: Path | str) -> dict[str, float] | None:
+    """The last completed row as ``{column: value}`` (None before the first), parsing only it: the
+    run's progress asks for it after every step."""
+    path = Path(path)
+    if not path.is_file():
+        return None
+    complete = path.read_text(errors="replace").split("\n")[:-1]  # the last piece is being written
+    if len(complete) < 2:
+        return None
+    header = [h.strip() for h in complete[0].split(",")]
+    for line in reversed(complete[1:]):
+        values = _parse_line(line, len(header)) if line.strip() else None
+        if values is not None:
+            return dict(zip(header, values))
+    return None
+
+
 def read_step_dicts(path: Path | str) -> list[dict[str, float]]:
     """The completed rows as ``{column: value}``, as :meth:`ResultsWriter.append_steps` takes them."""
     header, rows = read_steps_csv(path)

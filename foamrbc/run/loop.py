@@ -77,7 +77,7 @@ def _complete(time_dir: Path, fields: list[str], n_cells: int, n_points: int) ->
                 return False
         points = time_dir / "polyMesh" / "points"
         return not points.exists() or len(read_points(points)) == n_points
-    except (OSError, ValueError, KeyError):  # KeyError: cut before its internalField (only the header written)
+    except (OSError, ValueError):  # a file cut short, even before its internalField, fails to read
         return False
 
 

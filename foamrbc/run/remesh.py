@@ -287,7 +287,3 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
     rbc.record_remesh(RemeshRecord(summary["time_s"], summary["cells_before"], summary["cells_after"],
                                    summary["seconds"], summary["archive"], resampled, reason))
     return summary
-
-
-def remesh_count(case: Path) -> int:
-    return RbcCase(case).remesh_count()

@@ -19,7 +19,6 @@ from foamrbc.foam.build import built_env
 from foamrbc.foam.fields import read_internal_field
 from foamrbc.scene.layout import UM, flow_rate
 from foamrbc.post import load
-from foamrbc.run.remesh import remesh_count
 from foamrbc.scene import load_scene, resolve
 from foamrbc.verification.relaxation import write_stretched_cell
 from foamrbc.verification.sphere import measure_at_rest, write_prestressed_sphere
@@ -99,7 +98,7 @@ def test_seed_cell_in_a_straight_capillary_forms_a_parachute(tmp_path):
     assert float(last["time_s"]) == pytest.approx(0.06)
     assert (case / "0.06" / "U").is_file()  # the final state is kept (0.06 / 0.02 is not 3.0)
     # remeshed at least once, each remesh logged, the old meshes kept
-    remeshes = remesh_count(case)
+    remeshes = RbcCase(case).remesh_count()
     assert remeshes >= 1 and len(list((case / "history").glob("remesh-*"))) == remeshes
     results = load(case)
     assert len(results.remesh_events) == remeshes and results.n_steps == len(rows)

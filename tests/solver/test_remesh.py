@@ -16,8 +16,9 @@ import pytest
 from foamrbc.case import make_case
 from foamrbc.foam.fields import read_internal_field, write_vector_list
 from foamrbc.mesh.measure import cell_volumes, faces_between, read_points, read_polymesh, zone_points
-from foamrbc.run.remesh import remesh, remesh_count
+from foamrbc.run.remesh import remesh
 from foamrbc.scene import load_scene
+from foamrbc.case.rbc_case import RbcCase
 
 pytestmark = [pytest.mark.openfoam,
               pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
@@ -62,7 +63,7 @@ def test_remesh_keeps_a_deformed_membrane_band_node_for_node(tmp_path):
     before = np.sort(cell_volumes(deformed)[deformed.cell_zones["membrane_0"]])
 
     summary = remesh(case, scene, "0.0001", "test")
-    assert remesh_count(case) == 1 and not summary["resampled"]
+    assert RbcCase(case).remesh_count() == 1 and not summary["resampled"]
 
     new = read_polymesh(case / "constant" / "polyMesh")
     after = np.sort(cell_volumes(new)[new.cell_zones["membrane_0"]])
