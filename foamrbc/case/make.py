@@ -158,7 +158,23 @@ def _template_values(scene: dict, polymesh_dir: Path) -> dict:
         "max_non_orth": scene["quality"]["max_non_orthogonality_deg"],
         "max_skewness": scene["quality"]["max_skewness"],
         "freeze_steady_flow": "yes" if scene["physics"]["freeze_steady_flow"] else "no",
+        "freeze_rigid_tolerance": f"{_freeze_rigid_tolerance(scene):.6g}",
     }
+
+
+#: How close to a rigid translation a full step must be for the flow to freeze. With species the
+#: frozen flow only carries them (the error is the species step's, docs/validation/oxygen.md); in
+#: a flow-only scene the frozen shape is the result, and the shape still relaxing at 2e-5 per step
+#: (relative to the translation) is within ~0.1 % of its final L/D on capillary-1's straight part
+#: (docs/validation/solver-cost.md)
+FREEZE_RIGID_TOLERANCE = {"species": 0.02, "flow": 2e-5}
+
+
+def _freeze_rigid_tolerance(scene: dict) -> float:
+    given = scene["physics"]["freeze_rigid_tolerance"]
+    if given is not None:
+        return given
+    return FREEZE_RIGID_TOLERANCE["species" if scene["physics"]["species"] else "flow"]
 
 
 def _velocity_scale(scene: dict) -> float:

@@ -62,9 +62,14 @@ SCHEMA: dict[str, dict[str, Key]] = {
                          "(dissolved O2 only, no hemoglobin: verification)",
                          choices=("kinetic", "equilibrium", "none")),
         "inertia": Key(False, bool, "keep the convective term (Re ~ 0.005: off by default)"),
-        "freeze_steady_flow": Key(False, bool, "camera frame with species: where the wall is uniform over "
-                                  "the window and the cells move rigidly, translate the converged flow with "
-                                  "them and solve only the species (a full step every 20 steps re-checks)"),
+        "freeze_steady_flow": Key(False, bool, "camera frame: where the wall is uniform over the window and "
+                                  "the cells move rigidly, translate the converged flow with them (and solve "
+                                  "only the species, if any); a full step every 20 steps re-checks"),
+        "freeze_rigid_tolerance": Key(None, (int, float), "freeze after a full step whose membrane moved within "
+                                      "this (rms, relative to the step's translation) of a rigid translation; "
+                                      "default 0.02 with species, 2e-5 without (the frozen shape is then the "
+                                      "result)", check=lambda v: 0 < v < 1, allowed="a number in (0, 1), or null",
+                                      optional=True),
     },
     "capillary": {
         "profile": Key("constant", str, "radius profile R(x)", choices=("constant", "bottleneck", "table")),
@@ -221,10 +226,10 @@ def resolve(raw: dict, base_dir: Path | None = None) -> dict:
 
         scene["kinetics"] = validate_kinetics_settings(scene["kinetics"])
     physics = scene["physics"]
-    if physics["freeze_steady_flow"] and not (physics["flow"] and physics["species"] and physics["frame"] == "camera"):
+    if physics["freeze_steady_flow"] and not (physics["flow"] and physics["frame"] == "camera"):
         raise SceneError("physics.freeze_steady_flow", True,
-                         "false unless physics.flow and physics.species are true and physics.frame is camera "
-                         "(a frozen step solves the species alone in the travelling window)")
+                         "false unless physics.flow is true and physics.frame is camera "
+                         "(a frozen step translates the converged flow with the travelling window)")
     if scene["physics"]["flow"] or scene["physics"]["species"]:
         from .layout import check_geometry
 

@@ -109,8 +109,31 @@ def test_the_flow_is_never_frozen_where_the_window_meets_a_change_of_the_wall(tm
     assert "the wall changes ahead" in (case / "log.rbcFoam").read_text()
 
 
-@pytest.mark.parametrize("physics", [{"species": False}, {"species": True, "frame": "ale"}])
-def test_freezing_the_flow_needs_species_in_the_camera_frame(physics):
+def test_frozen_steps_of_a_flow_only_run_translate_the_cells_rigidly(tmp_path):
+    raw = load_scene("smoke")
+    base_dir = raw.pop("_base_dir", None)
+    dt = 1e-4
+    raw["physics"] = {"freeze_steady_flow": True}
+    raw["time"].update({"end_s": 8 * dt, "dt_s": dt, "max_dt_s": dt, "adaptive": False,
+                        "write_interval_s": 8 * dt})
+    case = tmp_path / "flow-only"
+    make_case(resolve(raw, base_dir=base_dir), case, progress=lambda *_: None)
+    # without species the template asks for a membrane within 2e-5 of a rigid translation
+    assert re.search(r"freezeRigidTolerance\s+2e-05;", (case / "system" / "fvSolution").read_text())
+    set_rbc_controls(case, {"freezeRigidTolerance": 1e9, "freezeRefreshSteps": 3})
+    s = _run(case)
+    frozen = s["flow_frozen"].astype(bool)
+    assert frozen.tolist() == [False, True, True, True, False, True, True, True]
+    for i in np.flatnonzero(frozen):
+        advance = s["centroid_x_m_0"][i] - s["centroid_x_m_0"][i - 1]
+        assert advance == pytest.approx(s["camera_velocity_m_s"][i] * s["dt_s"][i], rel=1e-9)
+        # the shape and the resistance are the last full step's (to round-off)
+        for column in ("aspect_ratio_0", "volume_m3_0", "resistance_Pa_s_m3"):
+            assert s[column][i] == pytest.approx(s[column][i - 1], rel=1e-9)
+
+
+@pytest.mark.parametrize("physics", [{"species": True, "frame": "ale"}, {"frame": "ale"}])
+def test_freezing_the_flow_needs_the_camera_frame(physics):
     raw = load_scene("smoke")
     base_dir = raw.pop("_base_dir", None)
     raw["physics"] = {**physics, "freeze_steady_flow": True}

@@ -44,7 +44,7 @@ Foam::rbcControls::rbcControls(const fvMesh& mesh)
     foldJumpSkewness = rbc.getOrDefault<scalar>("foldJumpSkewness", 0.5);
 
     freezeSteadyFlow = rbc.get<bool>("freezeSteadyFlow");
-    freezeRigidTolerance = rbc.getOrDefault<scalar>("freezeRigidTolerance", 0.02);
+    freezeRigidTolerance = rbc.get<scalar>("freezeRigidTolerance");
     freezeWallTolerance = rbc.getOrDefault<scalar>("freezeWallTolerance", 1e-3);
     freezeRefreshSteps = rbc.getOrDefault<label>("freezeRefreshSteps", 20);
 

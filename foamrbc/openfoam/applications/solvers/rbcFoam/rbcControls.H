@@ -108,12 +108,13 @@ public:
         scalar foldJumpSkewness;
 
 
-    // Frozen flow (fvSolution RBC; camera frame with species)
+    // Frozen flow (fvSolution RBC; camera frame)
 
         //- Where the wall is uniform over the window and the membrane moved
         //  within freezeRigidTolerance (rms, relative to the translation;
-        //  default 0.02) of a rigid translation, translate the converged
-        //  flow and solve the species alone; leave it before the window
+        //  the template's value: 0.02 with species, 2e-5 without) of a
+        //  rigid translation, translate the converged flow and solve only
+        //  the species, if any; leave it before the window
         //  reaches a relative wall radius change of freezeWallTolerance
         //  (default 1e-3) and every freezeRefreshSteps frozen steps
         //  (default 20) for a full step

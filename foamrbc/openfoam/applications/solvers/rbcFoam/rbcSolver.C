@@ -292,14 +292,12 @@ Foam::rbcSolver::rbcSolver(fvMesh& mesh)
     {
         measures_.addColumns(species_->columnNames());
     }
-    const bool camera = isA<cameraMeshMotion>(frame_());
-    if (controls_.freezeSteadyFlow && (!camera || !species_.valid()))
+    if (controls_.freezeSteadyFlow && !isA<cameraMeshMotion>(frame_()))
     {
         FatalErrorInFunction
-            << "RBC freezeSteadyFlow yes needs the camera frame and species (a frozen"
-            << " step solves the species alone in the travelling window); this case has "
-            << (camera ? "no species" : "the standard ALE frame")
-            << ": set freezeSteadyFlow no" << exit(FatalError);
+            << "RBC freezeSteadyFlow yes needs the camera frame (a frozen step"
+            << " translates the flow with the travelling window); this case has"
+            << " the standard ALE frame: set freezeSteadyFlow no" << exit(FatalError);
     }
 }
 
