@@ -31,6 +31,7 @@ Description
 
 #include "fvCFD.H"
 #include "rbcSolver.H"
+#include "profiling.H"
 
 using namespace Foam;
 
@@ -88,7 +89,10 @@ int main(int argc, char *argv[])
         if (solver.frameReachedEnd()) return solver.finishAtFrameEnd();
 
         solver.freezeFlowIfSteady();
-        runTime.write();
+        {
+            addProfiling(write, "rbcFoam::write");
+            runTime.write();
+        }
         solver.adjustStep();
     }
 

@@ -7,6 +7,7 @@
 #include "volPointInterpolation.H"
 #include "unitConversion.H"
 #include "OFstream.H"
+#include "profiling.H"
 
 namespace
 {
@@ -123,6 +124,7 @@ Foam::rbcSolver::checkpoint::checkpoint(const rbcSolver& s)
 
 void Foam::rbcSolver::saveCheckpoint()
 {
+    addProfiling(checkpoint, "rbcFoam::checkpoint");
     checkpoint_.clear();
     checkpoint_.reset(new checkpoint(*this));
 }
@@ -385,6 +387,15 @@ void Foam::rbcSolver::beginStep()
 
 void Foam::rbcSolver::solveStokes(const volVectorField& Ustar, const label inner)
 {
+    addProfiling(stokes, "rbcFoam::outer.SIMPLEC");
+
+    // Every linear solve appends its performance to the mesh's record of
+    // the time step, re-reading the whole list as a dictionary entry: over
+    // a step's hundreds of solves that cost grows with their square (a
+    // quarter of the run time at ~60 outer iterations per step). rbcFoam
+    // reads each solve's residual from its return value, and nothing reads
+    // the record: keep it to this pass
+    const_cast<dictionary&>(mesh_.solverPerformanceDict()).clear();
     // Quasi-steady Stokes momentum over all zones:
     //   -div((mu + eta) grad U) - div(mu dev2(grad U^T))
     //       = -grad p + div(tau) - div(eta grad U*)
@@ -441,6 +452,7 @@ void Foam::rbcSolver::correctPressure
     const label pCorr
 )
 {
+    addProfiling(pressure, "rbcFoam::outer.SIMPLEC.pressure");
     // SIMPLE(C) pressure correction with the elastic force in the face flux.
     // Pressure and elastic force both enter the cell velocity through
     // fvc::reconstruct of face quantities: if snGrad(p)|Sf| equals the face
@@ -515,6 +527,7 @@ bool Foam::rbcSolver::solveFlow()
         // of the iterate U* (the implicit elastic viscosity is relative to it)
         const volVectorField Ustar("Ustar", U_);
         {
+            addProfiling(stress, "rbcFoam::outer.stress");
             volSymmTensorField tauTrial("tauTrial", tau_);
             volScalarField modulusTrial("modulusTrial", secantModulus_);
             nInverted = solid_.stress
@@ -532,7 +545,10 @@ bool Foam::rbcSolver::solveFlow()
                     << " membrane cells folded at the provisional positions" << endl;
             }
         }
-        phiForce_ = forceFlux_.flux(tau_);
+        {
+            addProfiling(force, "rbcFoam::outer.forceFlux");
+            phiForce_ = forceFlux_.flux(tau_);
+        }
 
         // Pressure-velocity iterations at fixed elastic stress: the
         // pressure must have caught up with the elastic load before the
@@ -542,6 +558,8 @@ bool Foam::rbcSolver::solveFlow()
             solveStokes(Ustar, inner);
         }
 
+        // the rest of the outer iteration: convergence check, acceleration
+        addProfiling(check, "rbcFoam::outer.convergenceAndAcceleration");
         const scalar change =
             gMax(mag(U_.primitiveField() - Uprev.primitiveField())())
            /(gMax(mag(U_.primitiveField())()) + velocityScale);
@@ -629,22 +647,30 @@ bool Foam::rbcSolver::retryNotConverged()
 
 void Foam::rbcSolver::moveMesh()
 {
+    addProfiling(move, "rbcFoam::moveMesh");
     const pointField& points0 = checkpoint_->points;
     const scalar dt = runTime_.deltaTValue();
 
     // The membrane points move with the converged flow, the constraints
     // correct them, the fluid mesh follows
-    const pointField pointU
-    (
-        volPointInterpolation::New(mesh_).interpolate(U_)().primitiveField()
-    );
-    pointField positions(frame_->advanceMembrane(points0, pointU, dt));
-    const membraneStep step{points0, phi_, dt, frame_()};
-    forAll(constraints_, i)
+    pointField positions;
     {
-        constraints_[i].apply(positions, step, info_);
+        addProfiling(membrane, "rbcFoam::moveMesh.membraneAndConstraints");
+        const pointField pointU
+        (
+            volPointInterpolation::New(mesh_).interpolate(U_)().primitiveField()
+        );
+        positions = frame_->advanceMembrane(points0, pointU, dt);
+        const membraneStep step{points0, phi_, dt, frame_()};
+        forAll(constraints_, i)
+        {
+            constraints_[i].apply(positions, step, info_);
+        }
     }
-    mesh_.movePoints(frame_->newPoints(positions));
+    {
+        addProfiling(fluid, "rbcFoam::moveMesh.fluidMesh");
+        mesh_.movePoints(frame_->newPoints(positions));
+    }
 
     // Moving points with interpolated velocities does not conserve the
     // enclosed volume exactly; restore it by a dilation about each cell's
@@ -667,6 +693,7 @@ void Foam::rbcSolver::moveMesh()
     F_.primitiveFieldRef() = solid_.deformationGradients(mesh_.points());
     F_.correctBoundaryConditions();
 
+    addProfiling(quality, "rbcFoam::moveMesh.quality");
     const scalarField cosOrtho
     (
         polyMeshTools::faceOrthogonality(mesh_, mesh_.faceAreas(), mesh_.cellCentres())
@@ -750,6 +777,7 @@ void Foam::rbcSolver::solveSpecies()
     //    coordinates are lab coordinates already: 0 in both frames.
     if (species_.valid())
     {
+        addProfiling(species, "rbcFoam::species");
         const surfaceScalarField phiConvect("phiConvect", phi_ - species_->meshFlux());
         const scalar wallLabOffset = 0;
         species_->solve(phiConvect, wallLabOffset);
@@ -764,6 +792,7 @@ void Foam::rbcSolver::solveSpecies()
 
 void Foam::rbcSolver::record()
 {
+    addProfiling(record, "rbcFoam::record");
     const pointField& points0 = checkpoint_->points;
     const scalar dt = runTime_.deltaTValue();
     if (frozenStep_)
