@@ -8,6 +8,7 @@
 #include "unitConversion.H"
 #include "OFstream.H"
 #include "profiling.H"
+#include "solverRecord.H"
 
 namespace
 {
@@ -389,13 +390,8 @@ void Foam::rbcSolver::solveStokes(const volVectorField& Ustar, const label inner
 {
     addProfiling(stokes, "rbcFoam::outer.SIMPLEC");
 
-    // Every linear solve appends its performance to the mesh's record of
-    // the time step, re-reading the whole list as a dictionary entry: over
-    // a step's hundreds of solves that cost grows with their square (a
-    // quarter of the run time at ~60 outer iterations per step). rbcFoam
-    // reads each solve's residual from its return value, and nothing reads
-    // the record: keep it to this pass
-    const_cast<dictionary&>(mesh_.solverPerformanceDict()).clear();
+    // the record of the step's solves grows with their square otherwise
+    forgetSolverPerformance(mesh_);
     // Quasi-steady Stokes momentum over all zones:
     //   -div((mu + eta) grad U) - div(mu dev2(grad U^T))
     //       = -grad p + div(tau) - div(eta grad U*)

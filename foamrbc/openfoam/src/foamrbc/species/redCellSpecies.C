@@ -4,6 +4,7 @@
 #include "fvm.H"
 #include "fvc.H"
 #include "fvMatrices.H"
+#include "solverRecord.H"
 #include "polyPatch.H"
 #include "laplacianScheme.H"
 #include "IStringStream.H"
@@ -654,6 +655,9 @@ void Foam::redCellSpecies::subStep
     scalarList& membraneAmount
 )
 {
+    // the record of the step's solves grows with their square otherwise
+    forgetSolverPerformance(mesh_);
+
     typedef std::chrono::steady_clock clock;
     const auto seconds = [](const clock::time_point from)
     {
