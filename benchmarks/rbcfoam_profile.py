@@ -1,14 +1,16 @@
 """Where rbcFoam's wall time goes: OpenFOAM's own profiling of a stretch of a run already made.
 
 From the written time of CASE nearest to the camera (or cell) position --at, a copy of that state
-runs --span seconds of simulated time with ``profiling { active true; }`` in its controlDict.
+runs --span seconds of simulated time with ``profiling { active true; }`` in its controlDict. Given
+a built-in scene name instead of a case (and no --at), the scene is made and its first --span
+seconds are profiled.
 rbcFoam's sections (``rbcFoam::...``, added with OpenFOAM's addProfiling) and the linear solves
 inside them (``fvMatrix::solve.U``, ``.p``, ``.cellDisplacement``) are printed with their calls, their
 total and own time, their share of the run, and their cost per outer iteration and per step.
 Every number comes from the one run.
 
     .venv/bin/python benchmarks/rbcfoam_profile.py runs/capillary-1 --at 50 [--span 0.01]
-    .venv/bin/python benchmarks/rbcfoam_profile.py runs/oxygen-6.5 --at 520 [--span 0.01]
+    .venv/bin/python benchmarks/rbcfoam_profile.py oxygen-6.5 --span 0.02
 
 ``--rbc KEY=VALUE`` (repeatable) sets an entry of the copy's fvSolution ``RBC { }`` first, to profile
 another control (e.g. ``--rbc nNonOrthogonalCorrectors=1``) from the same state.
@@ -24,7 +26,9 @@ from pathlib import Path
 import numpy as np
 from foamlib import FoamFile
 
+from foamrbc.case import make_case
 from foamrbc.case.rbc_case import RbcCase
+from foamrbc.scene import load_scene, resolve
 from foamrbc.foam import build, run_program
 from foamrbc.foam.build import built_env
 
@@ -65,10 +69,22 @@ def profiled_copy(holder: Path, time_dir: Path, span: float, root: Path) -> Path
     for part in ("constant", "system"):
         shutil.copytree(holder / part, case / part)
     shutil.copytree(time_dir, case / time_dir.name)
-    control = FoamFile(case / "system" / "controlDict")
     start = float(time_dir.name)
-    control["startFrom"] = "startTime"
-    control["startTime"] = start
+    FoamFile(case / "system" / "controlDict")["startFrom"] = "startTime"
+    FoamFile(case / "system" / "controlDict")["startTime"] = start
+    return profiled(case, start, span)
+
+
+def profiled_scene(name: str, span: float, root: Path) -> Path:
+    raw = load_scene(name)
+    base_dir = raw.pop("_base_dir", None)
+    case = root / "profiled"
+    make_case(resolve(raw, base_dir=base_dir), case, progress=lambda *_: None)
+    return profiled(case, 0.0, span)
+
+
+def profiled(case: Path, start: float, span: float) -> Path:
+    control = FoamFile(case / "system" / "controlDict")
     control["endTime"] = start + span
     control["writeInterval"] = 10 * span  # only the end state (and its profile) is written
     control["profiling"] = {"active": True, "cpuInfo": False, "memInfo": False, "sysInfo": False}
@@ -91,8 +107,8 @@ def read_profile(case: Path) -> list[dict]:
 
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("case", type=Path, help="a case already run (foamrbc run)")
-    ap.add_argument("--at", type=float, required=True, help="camera (or cell) position to start from [um]")
+    ap.add_argument("case", help="a case already run (foamrbc run), or a built-in scene's name")
+    ap.add_argument("--at", type=float, help="camera (or cell) position to start from [um] (with a case)")
     ap.add_argument("--span", type=float, default=0.01, help="simulated time to profile [s]")
     ap.add_argument("--rbc", action="append", default=[], metavar="KEY=VALUE",
                     help="set an fvSolution RBC entry of the copy (repeatable)")
@@ -104,9 +120,15 @@ def main() -> int:
             ap.error(f"--rbc {item!r}: expected KEY=VALUE")
         controls[key] = _number(value)
     build(progress=lambda *_: None)
-    holder, time_dir = nearest_state(args.case, args.at)
+    from_case = Path(args.case).is_dir()
+    if from_case and args.at is None:
+        ap.error("--at is needed to start from a case")
     with tempfile.TemporaryDirectory() as tmp:
-        case = profiled_copy(holder, time_dir, args.span, Path(tmp))
+        if from_case:
+            holder, time_dir = nearest_state(Path(args.case), args.at)
+            case, start = profiled_copy(holder, time_dir, args.span, Path(tmp)), time_dir.name
+        else:
+            case, start = profiled_scene(args.case, args.span, Path(tmp)), "0"
         RbcCase(case).set_rbc_controls(controls)
         run_program("rbcFoam", case, env=built_env())
         rows = RbcCase(case).steps()
@@ -117,7 +139,7 @@ def main() -> int:
     by_id = {int(t["id"]): t for t in triggers}
     main_time = next(float(t["totalTime"]) for t in triggers if t["description"] == "application::main")
     x0, x1 = (float(rows[i].get("camera_position_m", rows[i]["centroid_x_m_0"])) / UM for i in (0, -1))
-    print(f"{args.case} from t = {time_dir.name} s: {steps} steps ({frozen} frozen), {outer} outer iterations, "
+    print(f"{args.case} from t = {start} s: {steps} steps ({frozen} frozen), {outer} outer iterations, "
           f"{x0:.1f} -> {x1:.1f} um, {main_time:.2f} s of rbcFoam")
 
     def depth(t: dict) -> int:

@@ -5,6 +5,9 @@ description: |
   this case; we use its 0.5 mm/s in an 8.5 um section [C].
 physics:
   frame: camera
+  # where the wall is uniform and the cells move rigidly (within 2e-5 of a translation per step),
+  # translate the converged flow with them; a full step every 20 re-checks (docs/validation/solver-cost.md)
+  freeze_steady_flow: true
 capillary:
   profile: bottleneck
   radius_um: 4.5

@@ -5,6 +5,9 @@ description: |
   0.5 mm/s mean plasma velocity in the 8.5 um section, flow rate held constant.
 physics:
   frame: camera
+  # where the wall is uniform and the cells move rigidly (within 2e-5 of a translation per step),
+  # translate the converged flow with them; a full step every 20 re-checks (docs/validation/solver-cost.md)
+  freeze_steady_flow: true
 capillary:
   profile: table
   table: invivo-8.5um.csv

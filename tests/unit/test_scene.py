@@ -43,6 +43,9 @@ def make_case_error(tmp_path, capsys, text: str) -> str:
         # three cells 1.5 um apart overlap (a seed cell is 2.4 um thick)
         ("cells:\n  count: 3\n  spacing_um: 1.5\n", "cells.spacing_um", "1.5", "overlap"),
         ("capillary:\n  start_um: 0\n  end_um: -10\n", "capillary.end_um", "-10", "> capillary.start_um"),
+        ("physics:\n  freeze_rigid_tolerance: 1.5\n", "physics.freeze_rigid_tolerance", "1.5", "(0, 1)"),
+        ("physics:\n  frame: ale\n  freeze_steady_flow: true\n", "physics.freeze_steady_flow", "True",
+         "physics.frame is camera"),
     ],
 )
 def test_bad_scene_names_key_value_and_range(tmp_path, capsys, text, key, value, allowed):
