@@ -386,7 +386,12 @@ void Foam::rbcSolver::beginStep()
 }
 
 
-void Foam::rbcSolver::solveStokes(const volVectorField& Ustar, const label inner)
+void Foam::rbcSolver::solveStokes
+(
+    const volScalarField& muEff,
+    const volVectorField& etaLaplacianUstar,
+    const label inner
+)
 {
     addProfiling(stokes, "rbcFoam::outer.SIMPLEC");
 
@@ -398,15 +403,13 @@ void Foam::rbcSolver::solveStokes(const volVectorField& Ustar, const label inner
     // The implicit elastic viscosity eta = k 2 W1 dt (membrane cells)
     // linearises tau(x^n + dt u) about the iterate U* it was evaluated at;
     // the eta terms cancel at convergence, so the converged step is
-    // backward Euler in the positions.
-    volScalarField eta("eta", elasticViscosityFactor_*secantModulus_*runTime_.deltaT());
-    volScalarField muEff("muEff", mu_ + eta);
-
+    // backward Euler in the positions. muEff = mu + eta and div(eta grad U*)
+    // are the outer iteration's (solveFlow)
     tmp<fvVectorMatrix> tUEqn
     (
       - fvm::laplacian(muEff, U_)
       - fvc::div(mu_*dev2(T(fvc::grad(U_))))
-      + fvc::laplacian(eta, Ustar)
+      + etaLaplacianUstar
     );
     fvVectorMatrix& UEqn = tUEqn.ref();
 
@@ -548,10 +551,22 @@ bool Foam::rbcSolver::solveFlow()
 
         // Pressure-velocity iterations at fixed elastic stress: the
         // pressure must have caught up with the elastic load before the
-        // stress is re-evaluated, or the two chase each other
-        for (label inner = 0; inner < controls_.nInner; ++inner)
+        // stress is re-evaluated, or the two chase each other. The elastic
+        // viscosity's terms are fixed with the stress: assembled once
         {
-            solveStokes(Ustar, inner);
+            const volScalarField eta
+            (
+                "eta", elasticViscosityFactor_*secantModulus_*runTime_.deltaT()
+            );
+            const volScalarField muEff("muEff", mu_ + eta);
+            const volVectorField etaLaplacianUstar
+            (
+                "etaLaplacianUstar", fvc::laplacian(eta, Ustar)
+            );
+            for (label inner = 0; inner < controls_.nInner; ++inner)
+            {
+                solveStokes(muEff, etaLaplacianUstar, inner);
+            }
         }
 
         // the rest of the outer iteration: convergence check, acceleration

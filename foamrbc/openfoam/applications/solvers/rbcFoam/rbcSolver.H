@@ -143,7 +143,12 @@ class rbcSolver
         const cameraMeshMotion& camera() const;
 
         //- One momentum solve and its pressure corrections at fixed stress
-        void solveStokes(const volVectorField& Ustar, label inner);
+        void solveStokes
+        (
+            const volScalarField& muEff,
+            const volVectorField& etaLaplacianUstar,
+            label inner
+        );
         void correctPressure
         (
             fvVectorMatrix& UEqn,
