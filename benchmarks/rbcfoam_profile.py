@@ -10,7 +10,7 @@ total and own time, their share of the run, and their cost per outer iteration a
 Every number comes from the one run.
 
     .venv/bin/python benchmarks/rbcfoam_profile.py runs/capillary-1 --at 50 [--span 0.01]
-    .venv/bin/python benchmarks/rbcfoam_profile.py oxygen-6.5 --span 0.02
+    .venv/bin/python benchmarks/rbcfoam_profile.py oxygen-6.5 --span 0.01
 
 ``--rbc KEY=VALUE`` (repeatable) sets an entry of the copy's fvSolution ``RBC { }`` first, to profile
 another control (e.g. ``--rbc nNonOrthogonalCorrectors=1``) from the same state.
