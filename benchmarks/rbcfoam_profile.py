@@ -57,11 +57,11 @@ def nearest_state(case: Path, at_um: float) -> tuple[Path, Path]:
     def position(t: float) -> float:  # the step written at t (names and rows differ in the last digits)
         return positions[np.abs(times - t).argmin()]
 
-    written = [(t, holder, d) for t, holder, d in rbc.all_times()]
+    written = rbc.all_times()
     if not written:
         raise SystemExit(f"{case}: no written time")
-    t, holder, d = min(written, key=lambda w: abs(position(w[0]) - at_um * UM))
-    return holder, d
+    _, holder, time_dir = min(written, key=lambda w: abs(position(w[0]) - at_um * UM))
+    return holder, time_dir
 
 
 def profiled_copy(holder: Path, time_dir: Path, span: float, root: Path) -> Path:
@@ -123,6 +123,8 @@ def main() -> int:
     from_case = Path(args.case).is_dir()
     if from_case and args.at is None:
         ap.error("--at is needed to start from a case")
+    if not from_case and args.at is not None:
+        ap.error(f"--at {args.at:g}: a built-in scene is profiled from its start ({args.case!r} is no case folder)")
     with tempfile.TemporaryDirectory() as tmp:
         if from_case:
             holder, time_dir = nearest_state(Path(args.case), args.at)
