@@ -164,9 +164,8 @@ def _template_values(scene: dict, polymesh_dir: Path) -> dict:
 
 #: How close to a rigid translation a full step must be for the flow to freeze. With species the
 #: frozen flow only carries them (the error is the species step's, docs/validation/oxygen.md); in
-#: a flow-only scene the frozen shape is the result, and the shape still relaxing at 2e-5 per step
-#: (relative to the translation) is within ~0.1 % of its final L/D on capillary-1's straight part
-#: (docs/validation/solver-cost.md)
+#: a flow-only scene the frozen shape is the result: on capillary-1's straight part, frozen from
+#: 2e-5, L/D stays within 0.02 % of the full computation's (docs/validation/solver-cost.md)
 FREEZE_RIGID_TOLERANCE = {"species": 0.02, "flow": 2e-5}
 
 
