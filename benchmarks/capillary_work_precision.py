@@ -20,7 +20,6 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from foamrbc.cli import main as cli
@@ -58,11 +57,10 @@ def main() -> int:
         cli(["sweep", str(SWEEP), "-o", str(args.study)])
     table = pd.read_parquet(args.study / "study.parquet")
     err, reference = errors(table)
-    print(f"reference: {reference[SIZE]:g} um, {reference[STEP]:g} s ({reference['solver_wall_time_s']:.0f} s)")
-    for prefix in QUANTITIES:
-        for column in section_columns(table[table["state"] == "finished"], prefix):
-            print(f"  {column:58} {reference[column]:.5g}")
     shown = [c for c in err.columns if "@" in c]
+    print(f"reference: {reference[SIZE]:g} um, {reference[STEP]:g} s ({reference['solver_wall_time_s']:.0f} s)")
+    for column in shown:
+        print(f"  {column:58} {reference[column]:.5g}")
     header = f"{'mesh um':>7} {'max dt s':>8} {'wall s':>7} {'x fine':>6} {'steps':>5} {'remesh':>6} " + " ".join(
         f"{c.split('@')[0][:6] + '@' + c.split('@')[1][:14]:>22}" for c in shown)
     print(header)

@@ -69,10 +69,7 @@ def profiled_copy(holder: Path, time_dir: Path, span: float, root: Path) -> Path
     for part in ("constant", "system"):
         shutil.copytree(holder / part, case / part)
     shutil.copytree(time_dir, case / time_dir.name)
-    start = float(time_dir.name)
-    FoamFile(case / "system" / "controlDict")["startFrom"] = "startTime"
-    FoamFile(case / "system" / "controlDict")["startTime"] = start
-    return profiled(case, start, span)
+    return profiled(case, float(time_dir.name), span)
 
 
 def profiled_scene(name: str, span: float, root: Path) -> Path:
@@ -85,6 +82,8 @@ def profiled_scene(name: str, span: float, root: Path) -> Path:
 
 def profiled(case: Path, start: float, span: float) -> Path:
     control = FoamFile(case / "system" / "controlDict")
+    control["startFrom"] = "startTime"
+    control["startTime"] = start
     control["endTime"] = start + span
     control["writeInterval"] = 10 * span  # only the end state (and its profile) is written
     control["profiling"] = {"active": True, "cpuInfo": False, "memInfo": False, "sysInfo": False}

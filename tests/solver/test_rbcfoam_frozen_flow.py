@@ -30,12 +30,13 @@ from test_rbcfoam_oxygen import _run
 UM = 1e-6
 
 
-def _smoke_species(tmp_path, name, capillary=None, steps=10, refresh=3):
+def _smoke_frozen(tmp_path, name, capillary=None, steps=10, refresh=3, species=True, force=True):
     raw = load_scene("smoke")
     base_dir = raw.pop("_base_dir", None)
     dt = 1e-4
-    raw["physics"] = {"species": True, "freeze_steady_flow": True}
-    raw["oxygen"] = {"permeable_start_um": -20.0, "permeable_end_um": 20.0}
+    raw["physics"] = {"species": species, "freeze_steady_flow": True}
+    if species:
+        raw["oxygen"] = {"permeable_start_um": -20.0, "permeable_end_um": 20.0}
     raw["time"].update({"end_s": steps * dt, "dt_s": dt, "max_dt_s": dt, "adaptive": False,
                         "write_interval_s": steps * dt})
     if capillary:
@@ -43,13 +44,18 @@ def _smoke_species(tmp_path, name, capillary=None, steps=10, refresh=3):
     scene = resolve(raw, base_dir=base_dir)
     case = tmp_path / name
     make_case(scene, case, progress=lambda *_: None)
-    # smoke's start-up is not steady: freeze after every full step, whatever the membrane did
-    set_rbc_controls(case, {"freezeRigidTolerance": 1e9, "freezeRefreshSteps": refresh})
+    if force:
+        _force_freezing(case, refresh)
     return scene, case
 
 
+def _force_freezing(case, refresh):
+    # smoke's start-up is not steady: freeze after every full step, whatever the membrane did
+    set_rbc_controls(case, {"freezeRigidTolerance": 1e9, "freezeRefreshSteps": refresh})
+
+
 def test_frozen_steps_translate_the_flow_and_keep_the_o2_balance(tmp_path):
-    _, case = _smoke_species(tmp_path, "frozen")
+    _, case = _smoke_frozen(tmp_path, "frozen")
     s = _run(case)
     frozen = s["flow_frozen"].astype(bool)
     # one full step, then freezeRefreshSteps frozen ones, and again
@@ -81,7 +87,7 @@ def test_frozen_steps_translate_the_flow_and_keep_the_o2_balance(tmp_path):
 def test_the_flow_is_never_frozen_where_the_window_meets_a_change_of_the_wall(tmp_path):
     # a constriction starting just downstream of smoke's window: the freezing must stop before
     # the window's outlet reaches the transition, measured on the profile rbcFoam was given
-    scene, case = _smoke_species(tmp_path, "constriction", steps=12, refresh=100, capillary={
+    scene, case = _smoke_frozen(tmp_path, "constriction", steps=12, refresh=100, capillary={
         "profile": "bottleneck", "throat_radius_um": 2.9, "throat_start_um": 7.1,
         "transition_um": 2.0, "throat_length_um": 20.0})
     s = _run(case)
@@ -110,17 +116,10 @@ def test_the_flow_is_never_frozen_where_the_window_meets_a_change_of_the_wall(tm
 
 
 def test_frozen_steps_of_a_flow_only_run_translate_the_cells_rigidly(tmp_path):
-    raw = load_scene("smoke")
-    base_dir = raw.pop("_base_dir", None)
-    dt = 1e-4
-    raw["physics"] = {"freeze_steady_flow": True}
-    raw["time"].update({"end_s": 8 * dt, "dt_s": dt, "max_dt_s": dt, "adaptive": False,
-                        "write_interval_s": 8 * dt})
-    case = tmp_path / "flow-only"
-    make_case(resolve(raw, base_dir=base_dir), case, progress=lambda *_: None)
+    _, case = _smoke_frozen(tmp_path, "flow-only", steps=8, species=False, force=False)
     # without species the template asks for a membrane within 2e-5 of a rigid translation
     assert re.search(r"freezeRigidTolerance\s+2e-05;", (case / "system" / "fvSolution").read_text())
-    set_rbc_controls(case, {"freezeRigidTolerance": 1e9, "freezeRefreshSteps": 3})
+    _force_freezing(case, refresh=3)
     s = _run(case)
     frozen = s["flow_frozen"].astype(bool)
     assert frozen.tolist() == [False, True, True, True, False, True, True, True]
