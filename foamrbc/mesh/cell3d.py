@@ -1,0 +1,167 @@
+"""The resting red cell in 3D: the membrane as layers of hexahedra, the cytosol as tetrahedra (gmsh).
+
+The outer membrane surface is the revolved meridian curve of the cell (``foamrbc.geometry.cells``),
+the disc axis along z and the rim in the (x, y) plane. It is covered by quadrilaterals in three
+blocks: an O-grid on each face (a square in the middle, four blocks around it) out to rho = 2r/D =
+``CAP_RHO``, the cell's thickest circle, and a band of rows over the rim between them. Every node of
+that surface is carried straight across the membrane to the inner surface along the normal, as on the
+wedge, giving ``layers`` hexahedra through the 200 nm: the membrane mesh is symmetric about the
+(x, z) and (y, z) planes and about the rim plane. Two bead contact patches on the rim, centred on
+(+R, 0, 0) (pulled) and (-R, 0, 0) (held), are the outer faces whose centres lie within half the
+contact diameter of those points.
+
+The cytosol inside is meshed by gmsh (tetrahedra, with pyramids on the membrane's quadrilaterals),
+and ``write_gmsh`` writes the whole cell with the cell zones ``membrane_0`` and ``cytosol_0`` and the
+patches ``outer``, ``bead_held`` and ``bead_pulled`` for gmshToFoam.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..geometry.cells import RBCShape
+
+#: the faces' O-grids end at the thickest circle of the Evans–Fung family (rho = 0.70)
+CAP_RHO = 0.7
+_TABLE = 4097
+
+
+@dataclass
+class CellMesh3D:
+    """Membrane hexahedra of a resting cell (metres). Layer 0 is the outer surface, ``layers`` the inner."""
+
+    points: np.ndarray  # (N, 3)
+    hexes: np.ndarray  # (E, 8), positive Jacobian
+    outer_quads: np.ndarray  # (Q, 4), normals out of the cell
+    inner_quads: np.ndarray  # (Q, 4), normals out of the cytosol (into the membrane)
+    pulled_quads: np.ndarray  # indices into outer_quads
+    held_quads: np.ndarray
+    layers: int
+    surface_nodes: int
+    shape: RBCShape
+    contact_diameter: float
+
+    def pulled_nodes(self) -> np.ndarray:
+        return np.unique(self.outer_quads[self.pulled_quads])
+
+    def held_nodes(self) -> np.ndarray:
+        return np.unique(self.outer_quads[self.held_quads])
+
+    def outer_nodes(self) -> np.ndarray:
+        return np.arange(self.surface_nodes)
+
+    def summary(self) -> str:
+        return (f"{len(self.hexes)} hexahedra ({len(self.outer_quads)} per layer x {self.layers} layers), "
+                f"{len(self.points)} nodes; bead patches {len(self.pulled_quads)} and {len(self.held_quads)} faces")
+
+
+def _cap_ogrid(n: int, m: int, a: float):
+    """O-grid of the unit disc: (u, v) nodes, quads, and the 4n ring nodes at angles -pi/4 + 2 pi k/(4n)."""
+    side = np.linspace(-a, a, n + 1)
+    u, v = np.meshgrid(side, side, indexing="xy")  # node (i, j) at index j*(n+1) + i
+    nodes = [np.column_stack([u.ravel(), v.ravel()])]
+    sq = lambda i, j: j * (n + 1) + i  # noqa: E731
+    quads = [[sq(i, j), sq(i + 1, j), sq(i + 1, j + 1), sq(i, j + 1)] for j in range(n) for i in range(n)]
+    ring = ([sq(n, l) for l in range(n)] + [sq(n - l, n) for l in range(n)]
+            + [sq(0, n - l) for l in range(n)] + [sq(l, 0) for l in range(n)])
+    square_edge = nodes[0][ring]
+    angles = -0.25 * math.pi + 2.0 * math.pi * np.arange(4 * n) / (4 * n)
+    circle = np.column_stack([np.cos(angles), np.sin(angles)])
+    previous = np.array(ring)
+    count = (n + 1) ** 2
+    for t in range(1, m + 1):
+        w = t / m
+        layer = (1.0 - w) * square_edge + w * circle
+        nodes.append(layer)
+        current = count + np.arange(4 * n)
+        count += 4 * n
+        for k in range(4 * n):
+            k1 = (k + 1) % (4 * n)
+            quads.append([previous[k], previous[k1], current[k1], current[k]])
+        previous = current
+    return np.vstack(nodes), np.array(quads), previous, angles
+
+
+def _meridian_table(shape: RBCShape):
+    phi = np.linspace(0.0, math.pi, _TABLE)
+    xo, ro, dx, dr, _, _ = shape._outer(phi)
+    xi, ri, _, _ = shape._inner(phi)
+    ro[0] = ro[-1] = ri[0] = ri[-1] = 0.0
+    speed = np.hypot(dx, dr)
+    arc = np.concatenate([[0.0], np.cumsum(0.5 * (speed[1:] + speed[:-1]) * np.diff(phi))])
+    return phi, arc, (xo, ro), (xi, ri)
+
+
+def cell_mesh_3d(shape: RBCShape, size: float, layers: int = 3, contact_diameter: float = 2.0e-6) -> CellMesh3D:
+    """The membrane of ``shape`` with surface elements of about ``size`` [m] and ``layers`` across it."""
+    if not size > 0:
+        raise ValueError(f"3D membrane element size must be > 0, got {size!r}")
+    if layers < 1:
+        raise ValueError(f"membrane layers must be >= 1, got {layers!r}")
+    phi, arc, outer, inner = _meridian_table(shape)
+    total = arc[-1]
+    phi_cap = math.asin(CAP_RHO)
+    s_cap = float(np.interp(phi_cap, phi, arc))
+    r_cap = shape.radius * CAP_RHO
+    n = max(4, 2 * math.ceil(2.0 * math.pi * r_cap / (4.0 * size) / 2.0))  # even: nodes on the x and y axes
+    a = float(np.clip(n * size / (2.0 * s_cap), 0.3, 0.55))
+    m = max(1, round((1.0 - 1.15 * a) * s_cap / size))
+    band_rows = max(2, math.ceil((total - 2.0 * s_cap) / size))
+
+    uv, cap_quads, cap_ring, angles = _cap_ogrid(n, m, a)
+    n_cap = len(uv)
+    rho = np.hypot(uv[:, 0], uv[:, 1])
+    theta = np.arctan2(uv[:, 1], uv[:, 0])
+    # surface nodes as (arc length from the front pole, azimuth): top cap, band interior rows, bottom cap
+    s_nodes = [rho * s_cap]
+    t_nodes = [theta]
+    band_s = np.linspace(s_cap, total - s_cap, band_rows + 1)[1:-1]
+    for s in band_s:
+        s_nodes.append(np.full(4 * n, s))
+        t_nodes.append(angles)
+    s_nodes.append(total - rho * s_cap)
+    t_nodes.append(theta)
+    s_all, t_all = np.concatenate(s_nodes), np.concatenate(t_nodes)
+    n_surface = len(s_all)
+    bottom = n_cap + len(band_s) * 4 * n
+    rows = [cap_ring] + [n_cap + r * 4 * n + np.arange(4 * n) for r in range(len(band_s))] + [bottom + cap_ring]
+    quads = [cap_quads, bottom + cap_quads[:, ::-1]]
+    for lo, hi in zip(rows[:-1], rows[1:]):
+        quads.append(np.column_stack([lo, np.roll(lo, -1), np.roll(hi, -1), hi]))
+    quads = np.vstack(quads)
+
+    # meridian position of each surface node, then the layers straight across the membrane
+    phi_nodes = np.interp(s_all, arc, phi)
+    xo, ro = (np.interp(phi_nodes, phi, c) for c in outer)
+    xi, ri = (np.interp(phi_nodes, phi, c) for c in inner)
+    ro[s_all <= 0.0] = 0.0
+    points = []
+    for k in range(layers + 1):
+        w = k / layers
+        x, r = (1 - w) * xo + w * xi, (1 - w) * ro + w * ri
+        points.append(np.column_stack([r * np.cos(t_all), r * np.sin(t_all), x]))
+    points = np.vstack(points)
+
+    # orient the outer quads with their normals out of the cell: along outer - inner
+    outward = points[:n_surface] - points[layers * n_surface:]
+    p = points[quads]
+    normal = np.cross(p[:, 2] - p[:, 0], p[:, 3] - p[:, 1])
+    flip = np.einsum("qi,qi->q", normal, outward[quads].mean(axis=1)) < 0
+    quads[flip] = quads[flip, ::-1]
+    hexes = np.vstack([np.column_stack([quads + (k + 1) * n_surface, quads + k * n_surface]) for k in range(layers)])
+
+    centres = points[quads].mean(axis=1)
+    rim = np.array([shape.radius, 0.0, 0.0])
+    half = 0.5 * contact_diameter
+    pulled = np.flatnonzero(np.linalg.norm(centres - rim, axis=1) < half)
+    held = np.flatnonzero(np.linalg.norm(centres + rim, axis=1) < half)
+    if len(pulled) == 0 or len(held) == 0:
+        raise ValueError(f"bead contact diameter {contact_diameter * 1e6:g} um holds no face of a {size * 1e6:g} um "
+                         "membrane mesh: make it larger or the elements smaller")
+    return CellMesh3D(points=points, hexes=hexes, outer_quads=quads, inner_quads=quads + layers * n_surface,
+                      pulled_quads=pulled, held_quads=held, layers=layers, surface_nodes=n_surface, shape=shape,
+                      contact_diameter=contact_diameter)
