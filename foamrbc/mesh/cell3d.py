@@ -110,7 +110,7 @@ def cell_mesh_3d(shape: RBCShape, size: float, layers: int = 3, contact_diameter
     n = max(4, 2 * math.ceil(2.0 * math.pi * r_cap / (4.0 * size) / 2.0))  # even: nodes on the x and y axes
     a = float(np.clip(n * size / (2.0 * s_cap), 0.3, 0.55))
     m = max(1, round((1.0 - 1.15 * a) * s_cap / size))
-    band_rows = max(2, math.ceil((total - 2.0 * s_cap) / size))
+    band_rows = 2 * max(1, math.ceil((total - 2.0 * s_cap) / (2.0 * size)))  # even: a row on the rim
 
     uv, cap_quads, cap_ring, angles = _cap_ogrid(n, m, a)
     n_cap = len(uv)

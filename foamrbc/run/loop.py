@@ -213,9 +213,18 @@ def run_case(case: Path, restart: bool = False) -> None:
         print(f"{case}: already finished ({done}); use --restart to run it again")
         return
 
+    if not needs_mesh(scene) and "tweezers" in scene:
+        from ..tweezers.run import run_tweezers_case
+
+        summary = run_tweezers_case(case, scene)
+        fit = summary["fit"]
+        text = f", fitted mu0 = {fit.best_uN_m:.4g} uN/m" if fit else ""
+        rbc.mark_finished(f"tweezers{text}")
+        print(f"{case}: {len(summary['forces'])} forces in {summary['seconds']:.0f} s{text}; report {summary['report']}")
+        return
     if not needs_mesh(scene):
         if "kinetics" not in scene:
-            raise FoamrbcError("scene has no flow, no species and no kinetics section: nothing to run")
+            raise FoamrbcError("scene has no flow, no species, no kinetics and no tweezers section: nothing to run")
         from ..chemistry.kinetics_scene import run_kinetics_case
 
         summary = run_kinetics_case(case, scene["kinetics"])

@@ -157,7 +157,7 @@ SCHEMA: dict[str, dict[str, Key]] = {
 
 TOP_LEVEL = {"scene": str, "description": str}
 #: sections validated by their own module (filled in lazily to avoid import cycles)
-DELEGATED = ("kinetics",)
+DELEGATED = ("kinetics", "tweezers")
 
 
 def builtin_scenes() -> list[str]:
@@ -225,6 +225,13 @@ def resolve(raw: dict, base_dir: Path | None = None) -> dict:
         from ..chemistry.kinetics_scene import validate_kinetics_settings
 
         scene["kinetics"] = validate_kinetics_settings(scene["kinetics"])
+    if "tweezers" in scene:
+        from ..tweezers.settings import validate_tweezers_settings
+
+        scene["tweezers"] = validate_tweezers_settings(scene["tweezers"])
+        if scene["physics"]["flow"] or scene["physics"]["species"]:
+            raise SceneError("physics", scene["physics"], "flow: false and species: false in a tweezers scene "
+                             "(the stretched cell is at rest, in no capillary)")
     physics = scene["physics"]
     if physics["freeze_steady_flow"] and not (physics["flow"] and physics["frame"] == "camera"):
         raise SceneError("physics.freeze_steady_flow", True,

@@ -1,15 +1,20 @@
-"""Newton's method for the quasi-static membrane: the solid, its cavity, dead loads and held nodes.
+"""Newton's method for the quasi-static membrane: the solid, its constraints, dead loads and held nodes.
 
-Find the node positions x (and the cavity pressure p) with
+Find the node positions x with
 
-    f_int(x) - p dV/dx - f_ext = 0        on the free degrees of freedom,
-    V(x) = V0                              (the enclosed cytosol is incompressible),
+    f_int(x) + sum_c lambda_c grad h_c(x) - f_ext = 0    on the free degrees of freedom,
+    h_c(x) = 0                                          for each constraint c (``constraints``),
 
-or, with the pressure prescribed instead of the volume, the first equation alone. Each Newton step
-solves the bordered system by two solves with one sparse LU factorisation of the tangent
-K - p d^2V/dx^2 (the Schur complement of the volume row is a scalar). A step that inverts an element
-or makes the residual grow is halved. Between converged Newton solves, the element multipliers of
-the incompressible solid are updated (``hexahedra``) until every element keeps its volume.
+where f_int comes from the incompressible solid (``hexahedra``). The constraints on the elements'
+volumes and the scalar constraints (the cytosol's volume, a bead's position) are all enforced by
+augmented Lagrangians: for fixed multipliers the equilibrium minimises an energy, so each Newton
+step is checked against that energy (Armijo backtracking), a step that inverts an element is
+refused, and where the tangent is not positive definite it is shifted until the step descends.
+Between converged minimisations the multipliers are updated (Uzawa) until every constraint holds.
+
+The scalar constraints' penalties add kappa_c g_c g_c^T (g_c = grad h_c) to the sparse tangent;
+those rank-one terms are handled by the Woodbury formula, so each iteration factorises the sparse
+matrix once.
 """
 
 from __future__ import annotations
@@ -20,7 +25,6 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 
-from .enclosed_volume import EnclosedVolume
 from .hexahedra import HexSolid
 
 
@@ -31,26 +35,25 @@ class NoEquilibrium(RuntimeError):
 @dataclass
 class Equilibrium:
     x: np.ndarray
-    pressure: float
+    multipliers: list[float]  # lambda_c of each scalar constraint
     newton_iterations: int
     uzawa_iterations: int
-    volume: float
     max_element_volume_error: float
     residual: float
-    multipliers: np.ndarray
 
 
 class MembraneProblem:
-    """The membrane solid around a cavity, with some nodes held and dead loads on others.
+    """The membrane solid with some nodes (or components) held, scalar constraints and dead loads.
 
-    ``kappa_factor`` sets the augmented-Lagrangian penalty as a multiple of the shear modulus: large
-    enough that the multiplier updates converge in a few rounds, small enough that the tangent stays
-    well conditioned.
+    ``kappa_factor`` sets the elements' augmented-Lagrangian penalty as a multiple of the shear
+    modulus: large enough that the multiplier updates converge in a few rounds, small enough that
+    the tangent stays well conditioned.
     """
 
-    def __init__(self, solid: HexSolid, law, cavity: EnclosedVolume | None, held_nodes=(),
-                 held_components=None, kappa_factor: float = 1.0e3):
-        self.solid, self.law, self.cavity = solid, law, cavity
+    def __init__(self, solid: HexSolid, law, constraints=(), held_nodes=(), held_components=None,
+                 kappa_factor: float = 1.0e2):
+        self.solid, self.law = solid, law
+        self.constraints = list(constraints)
         self.kappa = kappa_factor * law.shear_modulus
         fixed = np.zeros(solid.n_dofs, dtype=bool)
         held_nodes = np.asarray(held_nodes, dtype=np.int64)
@@ -59,104 +62,129 @@ class MembraneProblem:
             hc = np.asarray(held_components, dtype=np.int64).reshape(-1, 2)
             fixed[3 * hc[:, 0] + hc[:, 1]] = True
         self.free = np.flatnonzero(~fixed)
-        self.multipliers = np.zeros(len(solid.hexes))
+        self.element_multipliers = np.zeros(len(solid.hexes))
+        self.factorisations = 0
+        self.damping = 0.0  # Levenberg-Marquardt shift, relative to the tangent's mean diagonal
 
-    # -- one Newton solve ----------------------------------------------------------------------
+    # -- the energy for fixed multipliers ------------------------------------------------------
 
-    def _residual(self, x, pressure, loads, tangent):
-        energy, f_int, coo, jmin = self.solid.evaluate(x, self.law, self.kappa, self.multipliers, tangent)
-        if f_int is None:
-            return None
-        r = f_int - loads
-        g = None
-        K = None
-        if self.cavity is not None:
-            g = self.cavity.gradient(x)
-            r = r - pressure * g
-        if tangent:
-            rows, cols, vals = coo
-            if self.cavity is not None and pressure != 0.0:
-                hr, hc, hv = self.cavity.hessian(x)
-                rows, cols, vals = (np.concatenate([rows, hr]), np.concatenate([cols, hc]),
-                                    np.concatenate([vals, -pressure * hv]))
-            n = self.solid.n_dofs
-            K = sp.csc_matrix((vals, (rows, cols)), shape=(n, n))[self.free][:, self.free]
-        return r, g, K
+    def _energy(self, x, loads):
+        e, f, _, _ = self.solid.evaluate(x, self.law, self.kappa, self.element_multipliers, tangent=False)
+        if f is None:
+            return np.inf
+        for c in self.constraints:
+            h = c.value(x) - c.target
+            e += 0.5 * c.kappa * h * h + c.multiplier * h
+        return e - loads @ x.ravel()
 
-    def _newton(self, x, pressure, loads, target_volume, force_tol, volume_tol, max_iterations):
+    def _state(self, x, loads):
+        """Energy, gradient, the sparse tangent on the free dofs, and the constraints' gradients there."""
+        e, r, coo, _ = self.solid.evaluate(x, self.law, self.kappa, self.element_multipliers, True)
+        if r is None:
+            raise NoEquilibrium("an element is inverted at the start of the Newton solve")
+        r = r - loads
+        e -= loads @ x.ravel()
+        rows, cols, vals = [coo[0]], [coo[1]], [coo[2]]
+        gradients = []
+        for c in self.constraints:
+            h = c.value(x) - c.target
+            lam = c.kappa * h + c.multiplier
+            e += 0.5 * c.kappa * h * h + c.multiplier * h
+            g = c.gradient(x)
+            r = r + lam * g
+            gradients.append(g[self.free])
+            hess = c.hessian(x)
+            if hess is not None and lam != 0.0:
+                rows.append(hess[0]), cols.append(hess[1]), vals.append(lam * hess[2])
+        n = self.solid.n_dofs
+        K = sp.csc_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n, n))
+        return e, r, K[self.free][:, self.free], gradients
+
+    def _direction(self, K, r, gradients, shift):
+        """-(K + sum kappa_c g_c g_c^T + shift I)^-1 r by one LU factorisation and the Woodbury formula."""
+        if shift:
+            K = K + shift * sp.identity(K.shape[0], format="csc")
+        # the tangent is symmetric: a symmetric fill-reducing order, pivots on the diagonal
+        lu = splu(K.tocsc(), permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+        self.factorisations += 1
+        a = lu.solve(r)
+        if not gradients:
+            return -a
+        G = np.column_stack(gradients)
+        B = lu.solve(G)
+        D = np.diag([1.0 / c.kappa for c in self.constraints])
+        return -(a - B @ np.linalg.solve(D + G.T @ B, G.T @ a))
+
+    def _minimise(self, x, loads, force_tol, max_iterations):
         free = self.free
-        x = x.copy()
-        norm = None
-        for it in range(1, max_iterations + 1):
-            state = self._residual(x, pressure, loads, tangent=True)
-            if state is None:
-                raise NoEquilibrium("an element is inverted at the start of the Newton solve")
-            r, g, K = state
-            c = self.cavity.value(x) - target_volume if target_volume is not None else 0.0
-            norm = max(np.abs(r[free]).max(), 0.0)
-            if norm <= force_tol and abs(c) <= volume_tol:
-                return x, pressure, it - 1, norm
-            # the tangent is symmetric: a symmetric fill-reducing order, pivots on the diagonal
-            lu = splu(K, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
-            a = lu.solve(r[free])
-            if target_volume is not None:
-                b = lu.solve(g[free])
-                dp = (g[free] @ a - c) / (g[free] @ b)
-                dx = -a + b * dp
-            else:
-                dp, dx = 0.0, -a
-            step = 1.0
+        for it in range(max_iterations + 1):
+            e, r, K, gradients = self._state(x, loads)
+            rf = r[free]
+            norm = float(np.abs(rf).max())
+            if norm <= force_tol:
+                return x, it, norm
+            if it == max_iterations:
+                break
+            # Levenberg-Marquardt damping: a shift that shrinks while full Newton steps are taken
+            # and grows where the energy needs backtracking or the tangent is indefinite
+            scale = float(np.abs(K.diagonal()).mean())
             for _ in range(12):
+                d = self._direction(K, rf, gradients, self.damping * scale)
+                slope = float(rf @ d)
+                if slope < 0:
+                    break
+                self.damping = max(4.0 * self.damping, 1e-6)
+            else:
+                raise NoEquilibrium(f"Newton step {it + 1}: no descent direction (|r| = {norm:.3g})")
+            step = 1.0
+            for _ in range(30):
                 xt = x.reshape(-1).copy()
-                xt[free] += step * dx
+                xt[free] += step * d
                 xt = xt.reshape(x.shape)
-                pt = pressure + step * dp
-                tstate = self._residual(xt, pt, loads, tangent=False)
-                if tstate is not None:
-                    rt = tstate[0]
-                    ct = self.cavity.value(xt) - target_volume if target_volume is not None else 0.0
-                    scale = max(norm, force_tol)
-                    if np.abs(rt[free]).max() <= 2.0 * scale or np.abs(rt[free]).max() <= force_tol \
-                            or (target_volume is not None and abs(ct) < abs(c) and it == 1):
-                        break
+                et = self._energy(xt, loads)
+                # Armijo, with a round-off allowance once the energy has converged
+                if et <= e + 1e-4 * step * slope or (step == 1.0 and et - e <= 1e-13 * abs(e)):
+                    break
                 step *= 0.5
             else:
-                raise NoEquilibrium(f"Newton step {it}: no step length keeps the elements valid and the "
-                                    f"residual bounded (|r| = {norm:.3g})")
-            x, pressure = xt, pt
+                raise NoEquilibrium(f"Newton step {it + 1}: no step length lowers the energy (|r| = {norm:.3g})")
+            self.damping = self.damping / 3.0 if step == 1.0 else max(4.0 * self.damping, 1e-6)
+            if self.damping < 1e-9:
+                self.damping = 0.0
+            x = xt
         raise NoEquilibrium(f"no convergence in {max_iterations} Newton iterations (|r| = {norm:.3g}, "
                             f"tolerance {force_tol:.3g})")
 
-    # -- the equilibrium with the incompressibility enforced ----------------------------------
+    # -- the equilibrium with every constraint kept --------------------------------------------
 
-    def solve(self, x0, loads, *, target_volume: float | None = None, pressure: float = 0.0,
-              force_tol: float, volume_tol: float, element_volume_tol: float = 1.0e-6,
-              max_iterations: int = 40, max_uzawa: int = 30) -> Equilibrium:
-        """Equilibrium from the start ``x0`` under ``loads`` (n_dofs).
+    def solve(self, x0, loads, *, force_tol: float, element_volume_tol: float = 1.0e-6, max_iterations: int = 40,
+              max_uzawa: int = 30) -> Equilibrium:
+        """Equilibrium from the start ``x0`` under the dead ``loads`` (n_dofs).
 
-        With ``target_volume`` the cavity keeps that volume and ``pressure`` is the first guess of its
-        multiplier; without it the cavity pressure is prescribed. Tolerances: the largest free
-        residual force, |V - V0|, and max |Jbar_e - 1|.
+        Tolerances: the largest free residual force, max |Jbar_e - 1|, and each constraint's own.
+        On failure the multipliers are restored and NoEquilibrium is raised.
         """
         x = np.asarray(x0, dtype=float)
-        multipliers_start = self.multipliers.copy()
+        saved = self.element_multipliers.copy(), [c.multiplier for c in self.constraints]
         newton = 0
         try:
             for uzawa in range(1, max_uzawa + 1):
-                x, pressure, its, norm = self._newton(x, pressure, loads, target_volume, force_tol, volume_tol,
-                                                      max_iterations)
+                x, its, norm = self._minimise(x, loads, force_tol, max_iterations)
                 newton += its
                 err = self.solid.element_volume_ratio(x) - 1.0
-                if np.abs(err).max() <= element_volume_tol:
+                if np.abs(err).max() <= element_volume_tol and all(c.satisfied(x) for c in self.constraints):
                     break
-                self.multipliers += self.kappa * err
+                self.element_multipliers += self.kappa * err
+                for c in self.constraints:
+                    c.multiplier += c.kappa * (c.value(x) - c.target)
             else:
-                raise NoEquilibrium(f"element volumes not kept to {element_volume_tol:g} after {max_uzawa} "
-                                    f"multiplier updates (max |Jbar - 1| = {np.abs(err).max():.3g})")
+                raise NoEquilibrium(f"constraints not kept after {max_uzawa} multiplier updates "
+                                    f"(max |Jbar - 1| = {np.abs(err).max():.3g})")
         except NoEquilibrium:
-            self.multipliers = multipliers_start
+            self.element_multipliers = saved[0]
+            for c, m in zip(self.constraints, saved[1]):
+                c.multiplier = m
             raise
-        volume = self.cavity.value(x) if self.cavity is not None else float("nan")
-        return Equilibrium(x=x, pressure=float(pressure), newton_iterations=newton, uzawa_iterations=uzawa,
-                           volume=volume, max_element_volume_error=float(np.abs(err).max()), residual=float(norm),
-                           multipliers=self.multipliers.copy())
+        lambdas = [c.kappa * (c.value(x) - c.target) + c.multiplier for c in self.constraints]
+        return Equilibrium(x=x, multipliers=lambdas, newton_iterations=newton, uzawa_iterations=uzawa,
+                           max_element_volume_error=float(np.abs(err).max()), residual=norm)
