@@ -1,0 +1,98 @@
+"""The tweezers scene on a small 3D cell: the scaling the fit rests on, resuming, the fit itself, the settings."""
+
+import numpy as np
+import pytest
+
+from foamrbc.errors import SceneError
+from foamrbc.geometry.cells import rbc_shape
+from foamrbc.mesh.cell3d import cell_mesh_3d
+from foamrbc.solid.laws import YeohLaw
+from foamrbc.tweezers.fit import Measurements, ScaledCurves, fit_modulus, mills2004, suresh2005
+from foamrbc.tweezers.settings import validate_tweezers_settings
+from foamrbc.tweezers.stretch import TweezersStretch
+
+UM = 1e-6
+G0, C = 56.5, 56.5 / 30
+
+
+@pytest.fixture(scope="module")
+def small_cell():
+    return cell_mesh_3d(rbc_shape("seed"), 0.8 * UM, layers=3, contact_diameter=2.5 * UM)
+
+
+@pytest.fixture(scope="module")
+def reference_ramp(small_cell):
+    return TweezersStretch(small_cell, YeohLaw(G0, C)).ramp([0.0, 4.0, 8.0], log=None)
+
+
+def test_cell_mesh_converges_to_the_shape():
+    shape = rbc_shape("seed")
+    errors = []
+    for size in (0.4, 0.2):
+        m = cell_mesh_3d(shape, size * UM)
+        from foamrbc.solid.enclosed_volume import EnclosedVolume
+
+        outer = EnclosedVolume(m.outer_quads, len(m.points)).value(m.points)
+        errors.append(abs(outer / shape.volume() - 1))
+        span = m.points[: m.surface_nodes].max(axis=0) - m.points[: m.surface_nodes].min(axis=0)
+        assert span[0] == pytest.approx(shape.diameter, rel=1e-9)  # nodes on the rim at the beads
+        assert span[1] == pytest.approx(shape.diameter, rel=1e-9)
+        assert len(m.pulled_quads) == len(m.held_quads)  # the mesh is symmetric about x = 0
+    assert errors[1] < errors[0] / 3.0  # second order in the element size
+
+
+def test_stretch_keeps_the_volumes_and_meets_the_forces(reference_ramp):
+    r = reference_ramp
+    assert r.forces_pN == pytest.approx([0.0, 4.0, 8.0], rel=1e-6, abs=1e-6)
+    assert r.axial_um[2] > r.axial_um[1] > r.axial_um[0]
+    assert r.transverse_um[2] < r.transverse_um[1] < r.transverse_um[0]
+    assert max(abs(v) for v in r.volume_error) < 1e-9
+    assert max(r.element_volume_error) < 1e-6
+
+
+def test_diameters_depend_on_force_over_modulus_only(small_cell, reference_ramp):
+    """The fit's rescaling: twice the moduli at twice the force give the same cell (to the solver tolerance)."""
+    doubled = TweezersStretch(small_cell, YeohLaw(2 * G0, 2 * C)).ramp([0.0, 16.0], log=None)
+    assert doubled.axial_um[1] == pytest.approx(reference_ramp.axial_um[2], rel=1e-6)
+    assert doubled.transverse_um[1] == pytest.approx(reference_ramp.transverse_um[2], rel=1e-6)
+
+
+def test_an_interrupted_ramp_resumes(small_cell, reference_ramp, tmp_path):
+    checkpoint = tmp_path / "ramp.npz"
+    first = TweezersStretch(small_cell, YeohLaw(G0, C)).ramp([0.0, 4.0], log=None, checkpoint=checkpoint)
+    resumed = TweezersStretch(small_cell, YeohLaw(G0, C)).ramp([0.0, 4.0, 8.0], log=None, checkpoint=checkpoint)
+    assert resumed.forces_pN == pytest.approx(reference_ramp.forces_pN, abs=1e-5)
+    assert resumed.seconds[:2] == first.seconds  # the two forces done were read back, not recomputed
+    assert resumed.axial_um[2] == pytest.approx(reference_ramp.axial_um[2], rel=1e-6)
+
+
+def test_fit_recovers_the_modulus_of_synthetic_measurements():
+    force = np.linspace(0.0, 400.0, 81)
+    curves = ScaledCurves(force, 7.5 + 2.0 * np.sqrt(force / 10.0), 7.5 - 0.4 * np.sqrt(force / 10.0), 11.3)
+    f = mills2004().force_pN
+    da, dt = curves(f, 8.0)
+    bars = lambda d: np.column_stack([d - 0.5, d + 0.5])  # noqa: E731
+    data = Measurements("synthetic", "", f, da, dt, bars(da), bars(dt))
+    fit = fit_modulus(curves, data, 5.0, 20.0)
+    assert fit.best_uN_m == pytest.approx(8.0, rel=1e-4)
+    assert fit.chi2_per_point < 1e-8
+    assert fit.band_uN_m[0] < 8.0 < fit.band_uN_m[1]
+
+
+def test_shipped_measurements_are_complete():
+    mills, suresh = mills2004(), suresh2005()
+    assert len(mills.force_pN) == 13 and mills.force_pN.max() == pytest.approx(192.688)
+    assert np.all(mills.axial_bar_um[:, 0] < mills.axial_um) and np.all(mills.axial_um < mills.axial_bar_um[:, 1])
+    assert "Mills" in mills.citation and len(suresh.force_pN) == 13
+
+
+@pytest.mark.parametrize("raw, key", [
+    ({"forces_pN": [0, 30, 20]}, "tweezers.forces_pN[2]"),
+    ({"forces_pN": [-1]}, "tweezers.forces_pN[0]"),
+    ({"element_size_um": 0}, "tweezers.element_size_um"),
+    ({"fit_modulus_uN_m": [20, 5]}, "tweezers.fit_modulus_uN_m"),
+    ({"bead_um": 2}, "tweezers.bead_um"),
+])
+def test_bad_settings_name_the_key(raw, key):
+    with pytest.raises(SceneError, match=key.replace("[", r"\[").replace("]", r"\]")):
+        validate_tweezers_settings(raw)
