@@ -140,8 +140,8 @@ class TweezersStretch:
             if log is not None and result.forces_pN:
                 print(f"resuming after {result.forces_pN[-1]:.2f} pN ({len(result.forces_pN)} forces done)", file=log)
         for target in forces_pN:
-            if result.forces_pN and target <= result.forces_pN[-1] + self.force_tol:
-                continue
+            if result.forces_pN and target <= result.forces_pN[-1] + max(self.force_tol, self.force_rtol * target):
+                continue  # done before the interruption (met to the ramp's tolerance)
             if target < force - self.force_tol:
                 raise ValueError(f"tweezers forces must not decrease: {target:g} pN after {force:g} pN")
             started = time.perf_counter()
