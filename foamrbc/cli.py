@@ -43,7 +43,10 @@ def _cmd_make_case(args) -> int:
     scene = load_scene(args.scene)
     summary = make_case(scene, args.output, force=args.force, progress=print)
     mesh = summary.get("mesh")
-    if mesh:
+    if mesh and "checkMesh" in mesh:  # the 3D tweezers cell
+        zones = ", ".join(f"{k} {v}" for k, v in mesh["cells"].items())
+        print(f"case {args.output}: 3D cell, {zones}; checkMesh: {mesh['checkMesh']}")
+    elif mesh:
         zones = ", ".join(f"{k} {v}" for k, v in mesh["cells"].items())
         print(f"case {args.output}: {mesh['n_cells']} cells ({zones}); "
               f"meshed in {summary['seconds']['total']:.1f} s; solver {summary['application']}")

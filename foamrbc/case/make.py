@@ -218,6 +218,12 @@ def make_case(scene: dict, case_dir: Path | str, *, force: bool = False, progres
         # refuse an inconsistent oxygen section before meshing
         species_text = species_properties(scene, mechanism_for(scene).beta_molm3_per_Pa)
     (case_dir / "scene.yaml").write_text(dump_scene(scene))
+    if not needs_mesh(scene) and "tweezers" in scene:
+        from ..tweezers.case import write_tweezers_mesh
+
+        summary["mesh"] = write_tweezers_mesh(scene, case_dir, progress=progress)
+        (case_dir / "case-summary.json").write_text(json.dumps(summary, indent=2))
+        return summary
     if not needs_mesh(scene):
         summary["mesh"] = None
         (case_dir / "case-summary.json").write_text(json.dumps(summary, indent=2))

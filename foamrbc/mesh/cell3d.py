@@ -1,4 +1,4 @@
-"""The resting red cell in 3D: the membrane as layers of hexahedra, the cytosol as tetrahedra (gmsh).
+"""The resting red cell in 3D: the membrane as layers of hexahedra.
 
 The outer membrane surface is the revolved meridian curve of the cell (``foamrbc.geometry.cells``),
 the disc axis along z and the rim in the (x, y) plane. It is covered by quadrilaterals in three
@@ -10,16 +10,16 @@ wedge, giving ``layers`` hexahedra through the 200 nm: the membrane mesh is symm
 (+R, 0, 0) (pulled) and (-R, 0, 0) (held), are the outer faces whose centres lie within half the
 contact diameter of those points.
 
-The cytosol inside is meshed by gmsh (tetrahedra, with pyramids on the membrane's quadrilaterals),
-and ``write_gmsh`` writes the whole cell with the cell zones ``membrane_0`` and ``cytosol_0`` and the
-patches ``outer``, ``bead_held`` and ``bead_pulled`` for gmshToFoam.
+The quasi-static solver needs only these hexahedra and the inner surface that encloses the cytosol;
+``write_gmsh`` also meshes the cytosol (gmsh: tetrahedra, with pyramids on the membrane's
+quadrilaterals) and writes the whole cell for gmshToFoam, with the physical volumes ``membrane_0``
+and ``cytosol_0`` and the surfaces ``outer``, ``bead_held`` and ``bead_pulled``.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
@@ -165,3 +165,54 @@ def cell_mesh_3d(shape: RBCShape, size: float, layers: int = 3, contact_diameter
     return CellMesh3D(points=points, hexes=hexes, outer_quads=quads, inner_quads=quads + layers * n_surface,
                       pulled_quads=pulled, held_quads=held, layers=layers, surface_nodes=n_surface, shape=shape,
                       contact_diameter=contact_diameter)
+
+
+def write_gmsh(mesh: CellMesh3D, path, cytosol_size: float | None = None) -> None:
+    """The whole cell as a gmsh 2.2 file (metres): membrane hexahedra, cytosol tetrahedra and pyramids."""
+    import gmsh
+
+    size = cytosol_size or 2.0 * float(np.linalg.norm(mesh.points[mesh.outer_quads[:, 0]]
+                                                      - mesh.points[mesh.outer_quads[:, 1]], axis=1).mean())
+    gmsh.initialize()
+    try:
+        gmsh.option.setNumber("General.Terminal", 0)
+        gmsh.model.add("cell3d")
+        inner = gmsh.model.addDiscreteEntity(2)
+        inner_nodes = np.unique(mesh.inner_quads)
+        others = np.setdiff1d(np.arange(len(mesh.points)), inner_nodes)
+        gmsh.model.mesh.addNodes(2, inner, (inner_nodes + 1).tolist(), mesh.points[inner_nodes].ravel().tolist())
+        gmsh.model.mesh.addElementsByType(inner, 3, [], (mesh.inner_quads + 1).ravel().tolist())
+        loop = gmsh.model.geo.addSurfaceLoop([inner])
+        cytosol = gmsh.model.geo.addVolume([loop])
+        gmsh.model.geo.synchronize()
+        gmsh.option.setNumber("Mesh.MeshSizeMax", size)
+        gmsh.model.mesh.generate(3)
+        # gmsh renumbers nodes when it meshes: find the inner surface's nodes again by position
+        from scipy.spatial import cKDTree
+
+        found, coords, _ = gmsh.model.mesh.getNodes(2, inner, includeBoundary=True)
+        distance, index = cKDTree(np.reshape(coords, (-1, 3))).query(mesh.points[inner_nodes])
+        if distance.max() > 1e-6 * mesh.shape.diameter:
+            raise RuntimeError("gmsh moved the inner membrane surface's nodes")
+        tag = np.zeros(len(mesh.points), dtype=np.int64)
+        tag[inner_nodes] = np.asarray(found)[index]
+        first = int(gmsh.model.mesh.getMaxNodeTag()) + 1
+        tag[others] = first + np.arange(len(others))
+        membrane = gmsh.model.addDiscreteEntity(3)
+        gmsh.model.mesh.addNodes(3, membrane, tag[others].tolist(), mesh.points[others].ravel().tolist())
+        gmsh.model.mesh.addElementsByType(membrane, 5, [], tag[mesh.hexes].ravel().tolist())
+        patches = {}
+        rest = np.setdiff1d(np.arange(len(mesh.outer_quads)), np.concatenate([mesh.pulled_quads, mesh.held_quads]))
+        for name, faces in (("outer", rest), ("bead_pulled", mesh.pulled_quads), ("bead_held", mesh.held_quads)):
+            entity = gmsh.model.addDiscreteEntity(2)
+            gmsh.model.mesh.addElementsByType(entity, 3, [], tag[mesh.outer_quads[faces]].ravel().tolist())
+            patches[name] = entity
+        for name, entity in patches.items():
+            gmsh.model.setPhysicalName(2, gmsh.model.addPhysicalGroup(2, [entity]), name)
+        gmsh.model.setPhysicalName(3, gmsh.model.addPhysicalGroup(3, [membrane]), "membrane_0")
+        gmsh.model.setPhysicalName(3, gmsh.model.addPhysicalGroup(3, [cytosol]), "cytosol_0")
+        gmsh.option.setNumber("Mesh.MshFileVersion", 2.2)
+        gmsh.option.setNumber("Mesh.SaveAll", 0)
+        gmsh.write(str(path))
+    finally:
+        gmsh.finalize()
