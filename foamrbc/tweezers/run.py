@@ -23,6 +23,7 @@ import yaml
 
 import foamrbc
 
+from ..case.rbc_case import STATE
 from ..geometry.cells import rbc_shape
 from ..mesh.cell3d import cell_mesh_3d
 from ..solid.laws import law_from_membrane
@@ -73,7 +74,7 @@ def run_tweezers_case(case: Path, scene: dict, log=sys.stderr) -> dict:
     mu0 = modulus_uN_m(scene)
     forces, asked = ramp_forces(settings, mu0)
     stretch = TweezersStretch(mesh, law)
-    state_dir = Path(case) / "state"
+    state_dir = Path(case) / STATE  # `foamrbc run --restart` removes it with the results
     state_dir.mkdir(exist_ok=True)
     result = stretch.ramp(forces, log=log, checkpoint=state_dir / "tweezers-ramp.npz")
     seconds = time.perf_counter() - started
