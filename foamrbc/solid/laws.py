@@ -43,10 +43,6 @@ class YeohLaw:
     def W11(self, i1):
         return 6.0 * self.yeoh_c * (np.asarray(i1) - 3.0)
 
-    def scaled(self, factor: float) -> "YeohLaw":
-        """The law with every modulus multiplied by ``factor`` (the same C/G0)."""
-        return YeohLaw(self.shear_modulus * factor, self.yeoh_c * factor)
-
 
 def law_from_membrane(membrane: dict) -> YeohLaw:
     """The law of a scene's ``membrane`` section (SI: Pa)."""

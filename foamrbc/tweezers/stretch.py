@@ -148,18 +148,15 @@ class TweezersStretch:
             newton, solves = 0, 0
             limit = self.max_step
             while abs(force - target) > max(self.force_tol, self.force_rtol * abs(target)):
-                if len(history) >= 2 and history[-1][1] != history[-2][1]:
-                    (p0, f0, x0), (p1, f1, x1) = history[-2], history[-1]
-                    stiffness = (f1 - f0) / (p1 - p0)
-                    move = (target - force) / stiffness if stiffness > 0 else limit
-                else:
-                    move = first_step_um
-                move = float(np.clip(move, -limit, limit))
-                start = x
+                move, start = first_step_um, x
                 if len(history) >= 2:
-                    (p0, _, x0), (p1, _, x1) = history[-2], history[-1]
-                    if p1 != p0:
-                        start = x1 + (x1 - x0) * (move / (p1 - p0))
+                    (p0, f0, x0), (p1, f1, x1) = history[-2], history[-1]
+                    if f1 != f0:
+                        stiffness = (f1 - f0) / (p1 - p0)
+                        move = (target - force) / stiffness if stiffness > 0 else limit
+                move = float(np.clip(move, -limit, limit))
+                if len(history) >= 2 and p1 != p0:
+                    start = x1 + (x1 - x0) * (move / (p1 - p0))
                 try:
                     try:
                         x_new, f_new, p_new, its = self._at(start, position + move)

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from foamrbc.mesh.meridian import MeridianMesh
+from foamrbc.solid.laws import YeohLaw
 from foamrbc.case.rbc_case import RbcCase
 
 UM = 1e-6
@@ -45,8 +46,8 @@ FAR_RADIUS = 6.0 * UM
 
 
 def yeoh_w1(i1, shear_modulus: float, yeoh_c: float):
-    """dW/dI1 of W = G0/2 (I1 − 3) + C (I1 − 3)³ [Pa]."""
-    return 0.5 * shear_modulus + 3.0 * yeoh_c * (np.asarray(i1) - 3.0) ** 2
+    """dW/dI1 of W = G0/2 (I1 − 3) + C (I1 − 3)³ [Pa] (the law of ``foamrbc.solid.laws``)."""
+    return YeohLaw(shear_modulus, yeoh_c).W1(i1)
 
 
 def inflation_pressure(b: float, *, shear_modulus: float, yeoh_c: float,
