@@ -157,6 +157,7 @@ def _template_values(scene: dict, polymesh_dir: Path) -> dict:
         "velocity_scale": f"{_velocity_scale(scene):.6g}",
         "max_non_orth": scene["quality"]["max_non_orthogonality_deg"],
         "max_skewness": scene["quality"]["max_skewness"],
+        "remesh_settled_above": _remesh_settled_above(scene),
         "freeze_steady_flow": "yes" if scene["physics"]["freeze_steady_flow"] else "no",
         "freeze_rigid_tolerance": f"{_freeze_rigid_tolerance(scene):.6g}",
     }
@@ -167,6 +168,15 @@ def _template_values(scene: dict, polymesh_dir: Path) -> dict:
 #: a flow-only scene the frozen shape is the result: on capillary-1's straight part, frozen from
 #: 2e-5, L/D stays within 0.02 % of the full computation's (docs/validation/solver-cost.md)
 FREEZE_RIGID_TOLERANCE = {"species": 0.02, "flow": 2e-5}
+
+
+def _remesh_settled_above(scene: dict) -> float:
+    """rbcFoam's remeshSettledAbove: the scene's margin in flow-only scenes that remesh. A species
+    scene freezes its flow at a looser tolerance (FREEZE_RIGID_TOLERANCE), before the shape has
+    settled, so a remesh there would not find the settled shape (not measured): off."""
+    if not scene["quality"]["remesh"] or scene["physics"]["species"]:
+        return 0
+    return scene["quality"]["remesh_settled_above_deg"]
 
 
 def _freeze_rigid_tolerance(scene: dict) -> float:

@@ -135,6 +135,11 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "max_skewness": _positive("remesh above this skewness", 4.0),
         "remesh": Key(True, bool, "remesh when the quality crosses a limit; false stops the run there instead "
                       "(the seed's standard ALE, to see where it fails)"),
+        "remesh_settled_above_deg": Key(
+            10.0, (int, float), "with physics.freeze_steady_flow, without species: where the cells' shape has settled on a "
+            "mesh whose max non-orthogonality exceeds a fresh one's by more than this [deg], remesh there "
+            "once (0: never; a worn mesh biases the settled shape, docs/decisions/mesh-motion.md)",
+            check=lambda v: 0 <= v < 90, allowed="0 <= value < 90"),
     },
     "oxygen": {
         "initial_PO2_mmHg": Key(40.0, (int, float), "initial PO2 everywhere, Hb at equilibrium (seed: 40)",

@@ -48,9 +48,12 @@ def test_run_on_a_scene_without_its_solver_says_what_is_missing(tmp_path, capsys
     assert main(["make-case", "capillary-1", "-o", str(case)]) == 0
     assert main(["make-case", "capillary-1", "-o", str(case)]) == 1, "an existing case is not overwritten"
     assert "--force" in capsys.readouterr().err
+    # the settled-shape remesh: the scene's margin in a flow-only scene, off with species
+    assert "remeshSettledAbove  10.0;" in (case / "system" / "fvSolution").read_text()
     # an oxygen scene's case carries the species dictionaries rbcFoam reads
     oxygen = tmp_path / "o2"
     assert main(["make-case", "oxygen-6.5", "-o", str(oxygen)]) == 0
+    assert "remeshSettledAbove  0;" in (oxygen / "system" / "fvSolution").read_text()
     props = (oxygen / "constant" / "speciesProperties").read_text()
     assert "chemistry       kinetic;" in props and (oxygen / "constant" / "hemoglobinKinetics").is_file()
     # species without red cells have no solver: the run must say so, not crash or hang

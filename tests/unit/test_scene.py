@@ -44,6 +44,7 @@ def make_case_error(tmp_path, capsys, text: str) -> str:
         ("cells:\n  count: 3\n  spacing_um: 1.5\n", "cells.spacing_um", "1.5", "overlap"),
         ("capillary:\n  start_um: 0\n  end_um: -10\n", "capillary.end_um", "-10", "> capillary.start_um"),
         ("physics:\n  freeze_rigid_tolerance: 1.5\n", "physics.freeze_rigid_tolerance", "1.5", "(0, 1)"),
+        ("quality:\n  remesh_settled_above_deg: -5\n", "quality.remesh_settled_above_deg", "-5", "0 <= value < 90"),
         ("physics:\n  frame: ale\n  freeze_steady_flow: true\n", "physics.freeze_steady_flow", "True",
          "physics.frame is camera"),
     ],

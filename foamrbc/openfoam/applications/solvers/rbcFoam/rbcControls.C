@@ -42,6 +42,7 @@ Foam::rbcControls::rbcControls(const fvMesh& mesh)
     maxSkew = rbc.get<scalar>("maxSkewness");
     foldJumpNonOrth = rbc.getOrDefault<scalar>("foldJumpNonOrthogonality", 5);
     foldJumpSkewness = rbc.getOrDefault<scalar>("foldJumpSkewness", 0.5);
+    remeshSettledAbove = rbc.getOrDefault<scalar>("remeshSettledAbove", 0);
 
     freezeSteadyFlow = rbc.get<bool>("freezeSteadyFlow");
     freezeRigidTolerance = rbc.get<scalar>("freezeRigidTolerance");

@@ -107,6 +107,14 @@ public:
         scalar foldJumpNonOrth;
         scalar foldJumpSkewness;
 
+        //- Camera frame with the frozen flow: where the cells' shape has
+        //  settled (the flow would freeze) on a mesh whose max
+        //  non-orthogonality exceeds the reference mesh's by more than this
+        //  [deg], the run stops for a remesh there (0: never). A worn mesh
+        //  biases the settled shape: L/D 3.5 % low at 61 deg against a
+        //  fresh 42 deg mesh (docs/decisions/mesh-motion.md)
+        scalar remeshSettledAbove;
+
 
     // Frozen flow (fvSolution RBC; camera frame)
 

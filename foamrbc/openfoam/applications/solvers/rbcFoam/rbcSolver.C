@@ -14,6 +14,24 @@ namespace
 {
 using namespace Foam;
 
+//- Max non-orthogonality [deg] of the mesh's internal faces with its points
+//  at x (the face and cell centres as OpenFOAM computes them)
+scalar maxNonOrthogonality(const polyMesh& mesh, const pointField& x)
+{
+    const faceList& faces = mesh.faces();
+    const cellList& cells = mesh.cells();
+    pointField cellCentres(cells.size());
+    forAll(cells, celli) cellCentres[celli] = cells[celli].centre(x, faces);
+    scalar minCos = 1;
+    for (label facei = 0; facei < mesh.nInternalFaces(); ++facei)
+    {
+        const vector d(cellCentres[mesh.faceNeighbour()[facei]] - cellCentres[mesh.faceOwner()[facei]]);
+        const vector S(faces[facei].areaNormal(x));
+        minCos = min(minCos, (d & S)/max(mag(d)*mag(S), VSMALL));
+    }
+    return radToDeg(::acos(min(1.0, max(-1.0, returnReduce(minCos, minOp<scalar>())))));
+}
+
 //- False for NaN/inf, or a velocity so far above the flow's scale that the
 //  iteration is running away (evaluating the stress of such a state would
 //  overflow and trap)
@@ -237,6 +255,7 @@ Foam::rbcSolver::rbcSolver(fvMesh& mesh)
     qualityRetried_(false),
     holdDeltaT_(0),
     lastMaxNonOrth_(-GREAT),
+    referenceNonOrth_(maxNonOrthogonality(mesh, membraneSolid::initialPoints(mesh))),
     lastMaxSkew_(-GREAT),
     flowFrozen_(false),
     frozenSteps_(0),
@@ -860,11 +879,11 @@ bool Foam::rbcSolver::frameReachedEnd() const
 }
 
 
-void Foam::rbcSolver::freezeFlowIfSteady()
+bool Foam::rbcSolver::steadyInAUniformWall() const
 {
     if (frozenStep_ || !controls_.freezeSteadyFlow)
     {
-        return;
+        return false;
     }
     // the window over the next two steps' travel must see a uniform wall,
     // or the flow would be unfrozen at once
@@ -874,11 +893,24 @@ void Foam::rbcSolver::freezeFlowIfSteady()
         camera().inletPosition(mesh_.points()),
         camera().outletPosition(mesh_.points()) + lookAhead
     );
-    if
-    (
+    return
         variation <= controls_.freezeWallTolerance
-     && info_.rigidDeviation < controls_.freezeRigidTolerance
-    )
+     && info_.rigidDeviation < controls_.freezeRigidTolerance;
+}
+
+
+bool Foam::rbcSolver::settledOnAWornMesh() const
+{
+    return
+        controls_.remeshSettledAbove > 0
+     && info_.maxNonOrthogonality > referenceNonOrth_ + controls_.remeshSettledAbove
+     && steadyInAUniformWall();
+}
+
+
+void Foam::rbcSolver::freezeFlowIfSteady()
+{
+    if (steadyInAUniformWall())
     {
         flowFrozen_ = true;
         frozenSteps_ = 0;
@@ -989,6 +1021,21 @@ int Foam::rbcSolver::stopForRemesh()
       + Foam::name(info_.maxNonOrthogonality) + " (limit " + Foam::name(controls_.maxNonOrth)
       + "), max skewness " + Foam::name(info_.maxSkewness)
       + " (limit " + Foam::name(controls_.maxSkew) + ")"
+    );
+    return 3;
+}
+
+
+int Foam::rbcSolver::stopForSettledRemesh()
+{
+    runTime_.writeNow();
+    writeStatus
+    (
+        "remesh",
+        "the cells' shape settled on a worn mesh: max non-orthogonality "
+      + Foam::name(info_.maxNonOrthogonality) + " against the reference mesh's "
+      + Foam::name(referenceNonOrth_) + " (remeshSettledAbove "
+      + Foam::name(controls_.remeshSettledAbove) + ")"
     );
     return 3;
 }

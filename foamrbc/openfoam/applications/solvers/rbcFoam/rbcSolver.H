@@ -130,6 +130,10 @@ class rbcSolver
         bool qualityRetried_;
         label holdDeltaT_;
         scalar lastMaxNonOrth_;
+
+        //- Max non-orthogonality of the reference mesh (constant/polyMesh),
+        //  what a fresh mesh of this segment had [deg]
+        scalar referenceNonOrth_;
         scalar lastMaxSkew_;
 
         bool flowFrozen_;
@@ -226,6 +230,14 @@ public:
         //- After a full step: freeze the flow if it is steady in the camera
         void freezeFlowIfSteady();
 
+        //- Whether the camera's flow is steady in a uniform wall (a full
+        //  step within freezeRigidTolerance of a rigid translation)
+        bool steadyInAUniformWall() const;
+
+        //- Whether the flow would freeze now on a mesh worn more than
+        //  remeshSettledAbove beyond the reference mesh: then remesh first
+        bool settledOnAWornMesh() const;
+
         //- After the write: relax the elastic viscosity factor, grow or hold
         //  the step, land on the end time
         void adjustStep();
@@ -235,6 +247,7 @@ public:
 
         int stopDiverged();
         int stopForRemesh();
+        int stopForSettledRemesh();
         int finishAtFrameEnd();
         int finishAtEndTime();
 };

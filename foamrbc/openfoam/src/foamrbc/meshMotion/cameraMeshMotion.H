@@ -29,7 +29,8 @@ Description
       - inlet/outlet points slide radially (xi.n = 0) and axis points along
         the axis.
     The fluid points in between follow by a Laplacian of xi with the same
-    diffusivity as the standard ALE (1/d^2 from the membrane). The rigid
+    diffusivity as the standard ALE (1/d0^2 from the membrane on the
+    reference mesh). The rigid
     translation never goes through this variable-diffusivity solve. Like the
     standard ALE's, the operator is assembled on the current mesh; assembled
     on the reference mesh instead (which makes the mesh a function of the

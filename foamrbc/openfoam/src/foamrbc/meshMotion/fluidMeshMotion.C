@@ -98,7 +98,8 @@ Foam::fluidMeshMotion::fluidMeshMotion
             }
             return types;
         }()
-    )
+    ),
+    diffusivity_(referenceDiffusivity())
 {
     const scalar rTol = 1e-9*mesh.bounds().mag();
     forAll(points0_, pointi)
@@ -247,15 +248,18 @@ void Foam::fluidMeshMotion::dilate
 }
 
 
-Foam::tmp<Foam::volScalarField> Foam::fluidMeshMotion::smoothingDiffusivity
-(
-    const pointField& membranePositions
-) const
+Foam::tmp<Foam::volScalarField> Foam::fluidMeshMotion::referenceDiffusivity() const
 {
-    // Distance of each cell to the nearest membrane point sets the smoothing
-    // diffusivity (brute force: a few hundred membrane points)
+    // 1/(d0^2 + h^2), d0 the distance from a cell's centre on the reference
+    // mesh to the nearest membrane point there (brute force: a few hundred
+    // membrane points): cells near the red cells move almost rigidly with
+    // them. Taken on the reference mesh, not the current one, so that the
+    // smoothing does not feed the mesh it produces back into its own
+    // coefficients; with current distances the near-membrane cells' values
+    // changed with the mesh and the fluid mesh alternated between two states
+    // from step to step (docs/decisions/mesh-motion.md)
     DynamicList<point> membranePts;
-    for (const label pointi : solid_.isMembranePoint()) membranePts.append(membranePositions[pointi]);
+    for (const label pointi : solid_.isMembranePoint()) membranePts.append(points0_[pointi]);
 
     tmp<volScalarField> tdiffusivity
     (
@@ -269,10 +273,14 @@ Foam::tmp<Foam::volScalarField> Foam::fluidMeshMotion::smoothingDiffusivity
     );
     volScalarField& diffusivity = tdiffusivity.ref();
     const scalar h = Foam::cbrt(gMin(mesh_.V()));
-    forAll(mesh_.C(), celli)
+    const labelListList& cellPoints = mesh_.cellPoints();
+    forAll(cellPoints, celli)
     {
+        point c0(Zero);
+        for (const label p : cellPoints[celli]) c0 += points0_[p];
+        c0 /= cellPoints[celli].size();
         scalar d2 = GREAT;
-        for (const point& p : membranePts) d2 = min(d2, magSqr(mesh_.C()[celli] - p));
+        for (const point& p : membranePts) d2 = min(d2, magSqr(c0 - p));
         diffusivity[celli] = 1.0/(d2 + sqr(h));
     }
     diffusivity.correctBoundaryConditions();
@@ -315,7 +323,6 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
     // The displacement (total, from the initial mesh, without the
     // translation), smoothed on the current mesh with the membrane cells
     // held at their material displacement
-    const tmp<volScalarField> diffusivity(smoothingDiffusivity(membranePositions));
 
     labelList heldCells;
     vectorField heldValues;
@@ -323,9 +330,33 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
 
     setWallDisplacement(s);
 
-    fvVectorMatrix dEqn(fvm::laplacian(diffusivity(), displacement_));
-    dEqn.setValues(heldCells, heldValues);
-    dEqn.solve(mesh_.solverDict("cellDisplacement"));
+    // The Laplacian's non-orthogonal correction is explicit: solved once, it
+    // takes the previous step's displacement, a lag that feeds back from step
+    // to step (at ~60 degrees the fluid mesh alternated between two states
+    // with a growing amplitude, docs/decisions/mesh-motion.md). Corrected
+    // until the displacement stops changing, the fluid mesh is a function of
+    // the current mesh and the membrane alone
+    // (each corrector's linear solve only to relTol 0.01: the correctors'
+    // own convergence, ~0.5 per corrector, sets the accuracy)
+    const scalar h = Foam::cbrt(gMin(mesh_.V()));
+    dictionary solverControls(mesh_.solverDict("cellDisplacement"));
+    solverControls.set("relTol", 0.01);
+    label corrector = 0;
+    scalar change = GREAT;
+    for (; corrector < maxMotionCorrectors && change > motionTolerance*h; ++corrector)
+    {
+        const vectorField previous(displacement_.primitiveField());
+        fvVectorMatrix dEqn(fvm::laplacian(diffusivity_, displacement_));
+        dEqn.setValues(heldCells, heldValues);
+        dEqn.solve(solverControls);
+        change = gMax(mag(displacement_.primitiveField() - previous)());
+    }
+    if (change > motionTolerance*h)
+    {
+        WarningInFunction
+            << "the fluid mesh's displacement still changed by " << change/h
+            << " of the smallest cell after " << corrector << " correctors" << endl;
+    }
 
     const pointField pointDisplacement
     (

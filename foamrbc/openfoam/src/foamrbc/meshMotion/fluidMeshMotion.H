@@ -14,9 +14,11 @@ Description
     What the frames share, and this class does once (newPoints): membrane
     points take the positions given; the fluid points follow by a Laplacian
     smoothing of a displacement field from the initial mesh, the membrane
-    cells held at their material displacement, with a diffusivity 1/d^2 in
-    the distance d to the nearest membrane point (cells near the red cells
-    move almost rigidly instead of folding); the whole mesh is translated
+    cells held at their material displacement, with a diffusivity 1/d0^2 in
+    the distance d0 of a cell to the nearest membrane point on the reference
+    mesh (cells near the red cells move almost rigidly instead of folding),
+    its non-orthogonal correction converged within the step; the whole mesh
+    is translated
     axially by the frame's translation s (ale: 0) outside that solve; wall
     points slide along the frame's wall radius R(x), inlet/outlet points
     slide radially, axis points slide along the axis. What a frame adds: s,
@@ -75,6 +77,15 @@ protected:
     //  translation (cell values)
     volVectorField displacement_;
 
+    //- Non-orthogonal correctors of the displacement solve: at most this
+    //  many, until it changes by less than motionTolerance of the smallest
+    //  cell's size
+    static constexpr label maxMotionCorrectors = 30;
+    static constexpr scalar motionTolerance = 1e-6;
+
+    //- The smoothing diffusivity, from the reference mesh
+    volScalarField diffusivity_;
+
     //- Radius of the initial wall at x
     scalar initialWallRadius(scalar x) const;
 
@@ -84,9 +95,9 @@ protected:
     //- Patch indices named by meshMotion.fixedPatches (empty without it)
     static labelList readFixedPatches(const fvMesh& mesh, const dictionary& dict);
 
-    //- Smoothing diffusivity 1/(d^2 + h^2) on the mesh's current cell
-    //  centres, d the distance to the nearest of the membrane points given
-    tmp<volScalarField> smoothingDiffusivity(const pointField& membranePositions) const;
+    //- Smoothing diffusivity 1/(d0^2 + h^2), d0 the distance of a cell's
+    //  centre to the nearest membrane point on the reference mesh
+    tmp<volScalarField> referenceDiffusivity() const;
 
     //- The membrane cells and the displacement they are held at: the mean
     //  over each cell's points of (membrane position - initial point) - offset
@@ -178,9 +189,9 @@ public:
     tmp<pointField> newPoints(const pointField& membranePositions);
 
     //- The smoothed displacement field newPoints solves for. Its
-    //  non-orthogonal correction is lagged (taken from the field's current
-    //  values), so the fluid mesh of a step depends slightly on the field
-    //  it starts from: a step that is retried restores it
+    //  non-orthogonal correction is converged to 1e-6 of the smallest cell,
+    //  so the fluid mesh of a step depends on the field it starts from only
+    //  below that; a step that is retried restores it
     volVectorField& smoothedDisplacement() { return displacement_; }
     const volVectorField& smoothedDisplacement() const { return displacement_; }
 
