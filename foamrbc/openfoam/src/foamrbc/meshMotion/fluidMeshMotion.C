@@ -250,7 +250,7 @@ void Foam::fluidMeshMotion::dilate
 
 Foam::tmp<Foam::volScalarField> Foam::fluidMeshMotion::referenceDiffusivity() const
 {
-    // 1/(d0^2 + h^2), d0 the distance from a cell's centre on the reference
+    // 1/(min(d0, R_max)^2 + h^2), d0 the distance from a cell's centre on the reference
     // mesh to the nearest membrane point there (brute force: a few hundred
     // membrane points): cells near the red cells move almost rigidly with
     // them. Taken on the reference mesh, not the current one, so that the
@@ -273,6 +273,13 @@ Foam::tmp<Foam::volScalarField> Foam::fluidMeshMotion::referenceDiffusivity() co
     );
     volScalarField& diffusivity = tdiffusivity.ref();
     const scalar h = Foam::cbrt(gMin(mesh_.V()));
+    // beyond the capillary's largest radius from the membrane the
+    // diffusivity is uniform: there the standard ALE's mesh stretches
+    // behind the cells and compresses ahead of them evenly along the
+    // capillary, instead of all at its far ends (where 1/d^2 is smallest)
+    scalar rMax = 0;
+    for (const point& p : points0_) rMax = max(rMax, Foam::sqrt(sqr(p.y()) + sqr(p.z())));
+    const scalar dCap2 = sqr(returnReduce(rMax, maxOp<scalar>()));
     const labelListList& cellPoints = mesh_.cellPoints();
     forAll(cellPoints, celli)
     {
@@ -281,7 +288,7 @@ Foam::tmp<Foam::volScalarField> Foam::fluidMeshMotion::referenceDiffusivity() co
         c0 /= cellPoints[celli].size();
         scalar d2 = GREAT;
         for (const point& p : membranePts) d2 = min(d2, magSqr(c0 - p));
-        diffusivity[celli] = 1.0/(d2 + sqr(h));
+        diffusivity[celli] = 1.0/(min(d2, dCap2) + sqr(h));
     }
     diffusivity.correctBoundaryConditions();
     return tdiffusivity;

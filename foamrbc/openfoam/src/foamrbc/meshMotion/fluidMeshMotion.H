@@ -17,6 +17,7 @@ Description
     cells held at their material displacement, with a diffusivity 1/d0^2 in
     the distance d0 of a cell to the nearest membrane point on the reference
     mesh (cells near the red cells move almost rigidly instead of folding),
+    uniform beyond the capillary's largest radius,
     its non-orthogonal correction converged within the step; the whole mesh
     is translated
     axially by the frame's translation s (ale: 0) outside that solve; wall
@@ -95,8 +96,9 @@ protected:
     //- Patch indices named by meshMotion.fixedPatches (empty without it)
     static labelList readFixedPatches(const fvMesh& mesh, const dictionary& dict);
 
-    //- Smoothing diffusivity 1/(d0^2 + h^2), d0 the distance of a cell's
-    //  centre to the nearest membrane point on the reference mesh
+    //- Smoothing diffusivity 1/(min(d0, R_max)^2 + h^2), d0 the distance of
+    //  a cell's centre to the nearest membrane point on the reference mesh,
+    //  R_max the capillary's largest radius, h the smallest cell's size
     tmp<volScalarField> referenceDiffusivity() const;
 
     //- The membrane cells and the displacement they are held at: the mean
