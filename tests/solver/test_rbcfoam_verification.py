@@ -82,8 +82,9 @@ def _set_control(case, key, value):
 
 
 def test_seed_cell_in_a_straight_capillary_forms_a_parachute(tmp_path):
-    # cases/parachute.yaml on its coarse level (0.7 um plasma cells, steps up to 2 ms), 60 ms: the
-    # moving mesh degrades as the cell deforms, so `foamrbc run` remeshes on the way. The mesh and
+    # cases/parachute.yaml on its coarse level (0.7 um plasma cells, steps up to 2 ms), 60 ms. The
+    # mesh motion before commit 598fb27 folded the mesh at the start-up and remeshed; the present one
+    # wears it smoothly through the parachute's forming (docs/decisions/mesh-motion.md). The mesh and
     # step convergence (0.7/0.5 um, 2/1 ms) is benchmarks/rbcfoam_parachute_convergence.py's.
     raw = load_scene("parachute")
     base_dir = raw.pop("_base_dir", None)
@@ -97,9 +98,11 @@ def test_seed_cell_in_a_straight_capillary_forms_a_parachute(tmp_path):
     last = rows[-1]
     assert float(last["time_s"]) == pytest.approx(0.06)
     assert (case / "0.06" / "U").is_file()  # the final state is kept (0.06 / 0.02 is not 3.0)
-    # remeshed at least once, each remesh logged, the old meshes kept
+    # no remesh needed: the worst face stays below the limit; any remesh would be logged and its
+    # old mesh kept (remeshing itself: tests/solver/test_remesh*.py)
     remeshes = RbcCase(case).remesh_count()
-    assert remeshes >= 1 and len(list((case / "history").glob("remesh-*"))) == remeshes
+    assert remeshes == len(list((case / "history").glob("remesh-*")))
+    assert max(float(r["max_non_orthogonality_deg"]) for r in rows) < scene["quality"]["max_non_orthogonality_deg"]
     results = load(case)
     assert len(results.remesh_events) == remeshes and results.n_steps == len(rows)
     # the window for the steady parachute (the seed reports 0.55) ...

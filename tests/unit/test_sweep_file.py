@@ -134,7 +134,12 @@ def test_shipped_sweeps_are_valid(path):
 
 
 def test_shipped_sweeps_by_name():
-    assert {p.stem for p in SHIPPED} == {"straight-tube-diameter", "stiffened-cells"}
+    assert {p.stem for p in SHIPPED} == {"straight-tube-diameter", "stiffened-cells", "straight-ld-sensitivity"}
+    # one input at a time about the base: the half-capillary-number pair (flow / 2, G0 x 2)
+    cases = load_sweep("straight-ld-sensitivity").combinations
+    assert len(cases) == 9
+    assert sum(c.values["flow.mean_velocity_m_s"] == 2.5e-4 for c in cases) == 1
+    assert sum(c.values["membrane.shear_modulus_Pa"] == 113.0 for c in cases) == 1
     sweep = load_sweep("stiffened-cells")
     assert [c.values["membrane.shear_modulus_Pa"] for c in sweep.combinations] == [56.5, 169.5, 565.0]
     assert all(c.scene["capillary"]["profile"] == "table" for c in sweep.combinations)
