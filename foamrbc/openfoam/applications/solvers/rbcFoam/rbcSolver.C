@@ -14,23 +14,35 @@ namespace
 {
 using namespace Foam;
 
-//- Max non-orthogonality [deg] of the mesh's internal faces with its points
-//  at x (the face and cell centres as OpenFOAM computes them)
+//- Max non-orthogonality [deg] over the internal faces, for the given face
+//  area vectors and cell centres (checkMesh's measure)
+scalar maxNonOrthogonality
+(
+    const polyMesh& mesh,
+    const vectorField& faceAreas,
+    const vectorField& cellCentres
+)
+{
+    const scalarField cosOrtho(polyMeshTools::faceOrthogonality(mesh, faceAreas, cellCentres));
+    return radToDeg
+    (
+        ::acos(min(1.0, max(-1.0, gMin(SubField<scalar>(cosOrtho, mesh.nInternalFaces())))))
+    );
+}
+
+
+//- The same with the mesh's points at x (the reference mesh's quality)
 scalar maxNonOrthogonality(const polyMesh& mesh, const pointField& x)
 {
     const faceList& faces = mesh.faces();
     const cellList& cells = mesh.cells();
-    pointField cellCentres(cells.size());
+    vectorField faceAreas(faces.size());
+    forAll(faces, facei) faceAreas[facei] = faces[facei].areaNormal(x);
+    vectorField cellCentres(cells.size());
     forAll(cells, celli) cellCentres[celli] = cells[celli].centre(x, faces);
-    scalar minCos = 1;
-    for (label facei = 0; facei < mesh.nInternalFaces(); ++facei)
-    {
-        const vector d(cellCentres[mesh.faceNeighbour()[facei]] - cellCentres[mesh.faceOwner()[facei]]);
-        const vector S(faces[facei].areaNormal(x));
-        minCos = min(minCos, (d & S)/max(mag(d)*mag(S), VSMALL));
-    }
-    return radToDeg(::acos(min(1.0, max(-1.0, returnReduce(minCos, minOp<scalar>())))));
+    return maxNonOrthogonality(mesh, faceAreas, cellCentres);
 }
+
 
 //- False for NaN/inf, or a velocity so far above the flow's scale that the
 //  iteration is running away (evaluating the stress of such a state would
@@ -724,10 +736,6 @@ void Foam::rbcSolver::moveMesh()
     F_.correctBoundaryConditions();
 
     addProfiling(quality, "rbcFoam::moveMesh.quality");
-    const scalarField cosOrtho
-    (
-        polyMeshTools::faceOrthogonality(mesh_, mesh_.faceAreas(), mesh_.cellCentres())
-    );
     const scalarField skew
     (
         polyMeshTools::faceSkewness
@@ -735,8 +743,7 @@ void Foam::rbcSolver::moveMesh()
             mesh_, mesh_.points(), mesh_.faceCentres(), mesh_.faceAreas(), mesh_.cellCentres()
         )
     );
-    maxNonOrthStep_ =
-        radToDeg(::acos(min(1.0, max(-1.0, gMin(SubField<scalar>(cosOrtho, mesh_.nInternalFaces()))))));
+    maxNonOrthStep_ = maxNonOrthogonality(mesh_, mesh_.faceAreas(), mesh_.cellCentres());
     maxSkewStep_ = gMax(skew);
 }
 

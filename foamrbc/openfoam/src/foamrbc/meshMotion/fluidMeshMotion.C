@@ -330,7 +330,6 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
     // The displacement (total, from the initial mesh, without the
     // translation), smoothed on the current mesh with the membrane cells
     // held at their material displacement
-
     labelList heldCells;
     vectorField heldValues;
     heldMembraneCells(membranePositions, vector(s, 0, 0), heldCells, heldValues);
