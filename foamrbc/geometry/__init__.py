@@ -3,6 +3,7 @@
 from foamrbc.geometry.capillary import (
     BottleneckProfile,
     ConstantProfile,
+    EntranceProfile,
     RadiusProfile,
     TabulatedProfile,
     invivo_profile,
@@ -12,6 +13,7 @@ from foamrbc.geometry.cells import RBCShape, rbc_shape, shape_names
 __all__ = [
     "BottleneckProfile",
     "ConstantProfile",
+    "EntranceProfile",
     "RadiusProfile",
     "RBCShape",
     "TabulatedProfile",

@@ -175,6 +175,47 @@ class BottleneckProfile(RadiusProfile):
         )
 
 
+class EntranceProfile(RadiusProfile):
+    """A straight tube of radius ``radius`` entered from a wider inlet of ``entrance_radius``.
+
+    A red cell cannot be laid into a tube narrower than itself, so it starts in the
+    inlet and enters the tube through one C² taper ``transition`` wide, centred on
+    ``entrance_end`` (the half-height point), as cells enter the glass capillaries of
+    the narrow-tube experiments from a wider channel (Hochmuth et al. 1970,
+    Tomaiuolo et al. 2009).
+    """
+
+    def __init__(self, radius, entrance_radius, entrance_end, transition):
+        self.tube_radius = _require_positive("radius", radius)
+        self.entrance_radius = _require_positive("entrance_radius", entrance_radius)
+        self.entrance_end = float(entrance_end)
+        self.transition = _require_positive("transition", transition)
+        if not math.isfinite(self.entrance_end):
+            raise ValueError(f"entrance_end must be finite, got {entrance_end!r}")
+
+    def _taper(self):
+        half = 0.5 * self.transition
+        return (self.entrance_end - half, self.entrance_end + half)
+
+    def radius(self, x):
+        xa = np.asarray(x, dtype=float)
+        entered = smootherstep((xa - self.entrance_end) / self.transition + 0.5)
+        return _as_output(x, self.entrance_radius + (self.tube_radius - self.entrance_radius) * entered)
+
+    def _extreme_candidates(self, x0, x1):
+        # monotone on the taper, flat on either side
+        return np.clip(np.array([x0, x1, *self._taper()]), x0, x1)
+
+    def varying_intervals(self, x0, x1):
+        return _clip_intervals([self._taper()], x0, x1)
+
+    def describe(self):
+        return (
+            f"tube radius {_um(self.tube_radius)} µm entered from a {_um(self.entrance_radius)} µm inlet "
+            f"(C² taper {_um(self.transition)} µm wide, half height at {_um(self.entrance_end)} µm)"
+        )
+
+
 class TabulatedProfile(RadiusProfile):
     """R(x) from a table, by a monotone cubic (PCHIP) spline.
 

@@ -42,6 +42,7 @@ class Derived:
     mean_plasma_velocity_m_s: np.ndarray  # (N, K) Q / (π R(x_k)²)
     velocity_ratio: np.ndarray  # (N, K) cell / mean plasma velocity
     capillary_diameter_m: np.ndarray  # (N, K) 2 R at each cell's position
+    cell_length_m: np.ndarray  # (N, K) axial extent L of each cell
     aspect_ratio: np.ndarray  # (N, K) L/D
     apparent_resistance_Pa_s_m3: np.ndarray  # (N,) (p_in − p_out) / Q
     poiseuille_resistance_Pa_s_m3: np.ndarray  # (N,) plasma only, same window
@@ -145,6 +146,7 @@ def derive(results: Results) -> Derived:
         mean_plasma_velocity_m_s=u_mean,
         velocity_ratio=cells["velocity_x_m_s"] / u_mean,
         capillary_diameter_m=2 * local_radius(scene, position),
+        cell_length_m=cells["length_m"],
         aspect_ratio=cells["length_m"] / cells["diameter_m"],
         apparent_resistance_Pa_s_m3=apparent,
         poiseuille_resistance_Pa_s_m3=poiseuille,

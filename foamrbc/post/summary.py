@@ -7,7 +7,8 @@ as the seed reports for trains.
 
 * the run: steps, simulated time, distance the cell travelled, remeshes, rbcFoam's wall time;
 * at the last step: L/D, U_cell/U_mean (U_mean = Q/(πR(x)²) at the cell), excess resistance
-  (Δp/Q less the plasma-only ∫8μ/(πR⁴)dx of the window) and its ratio to the plasma-only one;
+  (Δp/Q less the plasma-only ∫8μ/(πR⁴)dx of the window) and its ratio to the plasma-only one,
+  the cell's length L and its velocity U_cell;
 * per section of R(x) (:func:`sections`): the means of the same three over the steps the cell spent
   there (NaN where it never was);
 * the largest |V/V0 − 1| and |A/A0 − 1| over all cells and steps;
@@ -37,6 +38,9 @@ SECTION_QUANTITIES = {
     "L_D": "aspect_ratio",
     "U_cell_over_U_mean": "velocity_ratio",
     "excess_resistance_Pa_s_m3": "excess_resistance_Pa_s_m3",
+    # the narrow-tube experiments measure the cell's length and speed themselves (docs/validation)
+    "cell_length_m": "cell_length_m",
+    "U_cell_m_s": "cell_velocity_m_s",
 }
 
 

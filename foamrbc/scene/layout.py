@@ -14,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import SceneError
-from ..geometry.capillary import BottleneckProfile, ConstantProfile, TabulatedProfile
+from ..geometry.capillary import BottleneckProfile, ConstantProfile, EntranceProfile, TabulatedProfile
 from ..geometry.cells import RBCShape, rbc_shape
 
 UM = 1e-6
@@ -27,6 +27,13 @@ MIN_GAP_CELL = 0.1 * UM
 def capillary_profile(scene: dict):
     cap = scene["capillary"]
     kind = cap["profile"]
+    if kind == "constant" and cap["entrance_radius_um"] is not None:
+        return EntranceProfile(
+            radius=cap["radius_um"] * UM,
+            entrance_radius=cap["entrance_radius_um"] * UM,
+            entrance_end=entrance_end(scene),
+            transition=cap["transition_um"] * UM,
+        )
     if kind == "constant":
         return ConstantProfile(cap["radius_um"] * UM)
     if kind == "bottleneck":
@@ -50,6 +57,19 @@ def capillary_profile(scene: dict):
                 raise SceneError("capillary.table", str(path), f"a valid profile table ({exc})") from None
     raise SceneError("capillary.table", cap["table"],
                      "a CSV next to the scene or one of: " + ", ".join(p.name for p in GEOMETRY_DATA.glob("*.csv")))
+
+
+def entrance_end(scene: dict) -> float:
+    """Half-height point of the entrance's taper [m]: the scene's, or one cell diameter plus half
+    the taper ahead of the front cell, so the cells start in the inlet and have room to move off."""
+    cap = scene["capillary"]
+    if cap["entrance_end_um"] is not None:
+        return cap["entrance_end_um"] * UM
+    if scene["cells"]["count"] == 0:
+        return cap["start_um"] * UM + 0.5 * cap["transition_um"] * UM
+    shape = cell_shape(scene)
+    front = cell_centres(scene)[-1] + shape.thickness_max() / 2
+    return front + shape.diameter + 0.5 * cap["transition_um"] * UM
 
 
 def cell_shape(scene: dict) -> RBCShape:
@@ -108,6 +128,14 @@ def check_geometry(scene: dict) -> None:
     cap = scene["capillary"]
     if cap["end_um"] <= cap["start_um"]:
         raise SceneError("capillary.end_um", cap["end_um"], f"> capillary.start_um ({cap['start_um']})")
+    if cap["entrance_radius_um"] is not None:
+        if cap["profile"] != "constant":
+            raise SceneError("capillary.entrance_radius_um", cap["entrance_radius_um"],
+                             f"null with capillary.profile {cap['profile']} (an entrance leads into a "
+                             "constant tube; a table can draw any other inlet)")
+        if cap["entrance_radius_um"] <= cap["radius_um"]:
+            raise SceneError("capillary.entrance_radius_um", cap["entrance_radius_um"],
+                             f"> capillary.radius_um ({cap['radius_um']}): the inlet is wider than the tube")
     if cap["profile"] == "bottleneck" and cap["throat_radius_um"] >= cap["radius_um"]:
         raise SceneError("capillary.throat_radius_um", cap["throat_radius_um"],
                          f"< capillary.radius_um ({cap['radius_um']}) for a constriction")
@@ -138,7 +166,10 @@ def check_geometry(scene: dict) -> None:
                 scene["cells"]["radius_um"] or scene["cells"]["mean_position_um"],
                 f"a cell that fits the capillary at its start: cell {k} (radius {shape.diameter / 2 / UM:.3g} um "
                 f"at x = {xc / UM:.1f} um) meets a capillary radius of {local / UM:.3g} um; it needs "
-                f"{min_gap / UM:.2g} um of gap for {scene['mesh']['gap_cells']} cells",
+                f"{min_gap / UM:.2g} um of gap for {scene['mesh']['gap_cells']} cells"
+                + ("" if cap["entrance_radius_um"] is not None or cap["profile"] != "constant" else
+                   "; a tube narrower than the cell is entered from a wider inlet: set "
+                   "capillary.entrance_radius_um (e.g. 4.25)"),
             )
         if xc - thickness / 2 < cap["start_um"] * UM or xc + thickness / 2 > cap["end_um"] * UM:
             raise SceneError("cells.mean_position_um", scene["cells"]["mean_position_um"],

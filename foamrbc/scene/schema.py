@@ -77,7 +77,13 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "throat_radius_um": _positive("bottleneck: radius in the constriction [um]", 3.0),
         "throat_start_um": Key(500.0, (int, float), "bottleneck: start of the constriction (half height) [um]"),
         "throat_length_um": _positive("bottleneck: length of the constriction (at half height) [um]", 500.0),
-        "transition_um": _positive("bottleneck: width of each smooth transition [um]", 50.0),
+        "transition_um": _positive("bottleneck: width of each smooth transition; entrance: width of its taper "
+                                   "[um]", 50.0),
+        "entrance_radius_um": _positive("constant profile: radius of a wider inlet the cells start in, narrowing "
+                                        "to radius_um over transition_um, for tubes narrower than the cell "
+                                        "[um]; null: no entrance", None, optional=True),
+        "entrance_end_um": Key(None, (int, float), "entrance: half-height point of its taper [um]; default: one "
+                               "cell diameter plus half the taper ahead of the front cell", optional=True),
         "table": Key("invivo-8.5um.csv", str, "table: CSV with columns x_um,radius_um (a file next to the "
                      "scene, or a built-in name from foamrbc/geometry/data)"),
         "start_um": Key(-700.0, (int, float), "start of the simulated capillary [um] (full-length mesh)"),

@@ -23,6 +23,8 @@ from .table import write_table
 QUANTITIES = {
     "L_D": "L/D at the last step",
     "U_cell_over_U_mean": "U_cell / U_mean at the last step",
+    "cell_length_m": "cell length L at the last step [m]",
+    "U_cell_m_s": "cell velocity at the last step [m/s]",
     "excess_resistance_Pa_s_m3": "excess Δp/Q at the last step [Pa·s/m³]",
     "relative_excess_resistance": "excess Δp/Q / plasma-only Δp/Q, last step",
     "volume_drift_max": "largest |V/V0 − 1|",
@@ -34,7 +36,8 @@ QUANTITIES = {
     "so2_leaving_stretch": "SO₂ leaving the permeable stretch",
 }
 SECTION_LABELS = {"L_D": "L/D", "U_cell_over_U_mean": "U_cell / U_mean",
-                  "excess_resistance_Pa_s_m3": "excess Δp/Q [Pa·s/m³]"}
+                  "excess_resistance_Pa_s_m3": "excess Δp/Q [Pa·s/m³]", "cell_length_m": "cell length L [m]",
+                  "U_cell_m_s": "cell velocity [m/s]"}
 
 
 def _drawn_columns(frame) -> list[tuple[str, str]]:

@@ -9,6 +9,7 @@ from scipy.spatial import cKDTree
 from foamrbc.geometry import (
     BottleneckProfile,
     ConstantProfile,
+    EntranceProfile,
     RBCShape,
     TabulatedProfile,
     invivo_profile,
@@ -181,6 +182,23 @@ def test_bottleneck_rejects_overlapping_transitions():
         BottleneckProfile(4.25e-6, 3.25e-6, 500e-6, 20e-6, 50e-6)
     with pytest.raises(ValueError, match="throat_radius"):
         BottleneckProfile(4.25e-6, -1.0, 500e-6, 1e-3, 50e-6)
+
+
+def test_entrance_narrows_once_to_the_tube():
+    # Tomaiuolo et al. 2009's 4.7 um tube entered from an 8.5 um inlet over a 30 um taper
+    p = EntranceProfile(2.35 * UM, 4.25 * UM, -600 * UM, 30 * UM)
+    assert p.radius(-700 * UM) == 4.25 * UM and p.radius(-500 * UM) == pytest.approx(2.35 * UM, rel=1e-15)
+    assert p.radius(-600 * UM) == pytest.approx(3.3 * UM, rel=1e-12)  # entrance_end is the half height
+    assert p.min_radius(-700 * UM, -500 * UM) == pytest.approx(2.35 * UM, rel=1e-15)
+    assert p.max_radius(-700 * UM, -500 * UM) == pytest.approx(4.25 * UM, rel=1e-15)
+    assert p.min_radius(-700 * UM, -600 * UM) == pytest.approx(3.3 * UM, rel=1e-12)  # ends inside the taper
+    assert np.allclose(p.varying_intervals(-700 * UM, -500 * UM), [(-615 * UM, -585 * UM)], rtol=1e-12, atol=0)
+    assert p.varying_intervals(-580 * UM, -500 * UM) == []
+    x = np.arange(-620, -580, 0.05) * UM
+    assert np.all(np.diff(p.radius(x)) <= 1e-15 * 4.25 * UM)  # monotone
+    assert "entered from" in p.describe()
+    with pytest.raises(ValueError, match="entrance_radius"):
+        EntranceProfile(2.35 * UM, 0.0, 0.0, 30 * UM)
 
 
 def test_invivo_profile_minima():

@@ -40,6 +40,15 @@ def make_case_error(tmp_path, capsys, text: str) -> str:
         ("mesh:\n  membrane_layers: 2\n", "mesh.membrane_layers", "2", ">= 3"),
         # a seed cell (radius 3.67 um) in a 3 um radius capillary does not fit at its start
         ("capillary:\n  radius_um: 3.0\n", "cells.mean_position_um", "-650", "fits the capillary"),
+        # ... and says how to enter a narrower tube
+        ("capillary:\n  radius_um: 2.35\n", "cells.mean_position_um", "-650", "capillary.entrance_radius_um"),
+        ("capillary:\n  radius_um: 2.35\n  entrance_radius_um: 2.0\n", "capillary.entrance_radius_um", "2.0",
+         "> capillary.radius_um (2.35)"),
+        ("capillary:\n  profile: table\n  entrance_radius_um: 4.25\n", "capillary.entrance_radius_um", "4.25",
+         "null with capillary.profile table"),
+        # an explicit taper the cell already sits in
+        ("capillary:\n  radius_um: 2.35\n  entrance_radius_um: 4.25\n  entrance_end_um: -650\n",
+         "cells.mean_position_um", "-650", "fits the capillary"),
         # three cells 1.5 um apart overlap (a seed cell is 2.4 um thick)
         ("cells:\n  count: 3\n  spacing_um: 1.5\n", "cells.spacing_um", "1.5", "overlap"),
         ("capillary:\n  start_um: 0\n  end_um: -10\n", "capillary.end_um", "-10", "> capillary.start_um"),

@@ -134,7 +134,16 @@ def test_shipped_sweeps_are_valid(path):
 
 
 def test_shipped_sweeps_by_name():
-    assert {p.stem for p in SHIPPED} == {"straight-tube-diameter", "stiffened-cells", "straight-ld-sensitivity"}
+    assert {p.stem for p in SHIPPED} == {"straight-tube-diameter", "stiffened-cells", "straight-ld-sensitivity",
+                                         "narrow-tubes", "hochmuth-tubes"}
+    # the narrow-tube experiments' tubes, entered from a wider inlet where the cell does not fit them
+    for name, tubes in (("narrow-tubes", {6.6, 4.7}), ("hochmuth-tubes", {6.7, 8.5, 9.7})):
+        cases = load_sweep(name).combinations
+        assert {round(2 * c.scene["capillary"]["radius_um"], 2) for c in cases} == tubes
+        for c in cases:
+            cap = c.scene["capillary"]
+            assert c.scene["cells"]["shape"] == "evans-fung"
+            assert (cap["entrance_radius_um"] is not None) == (cap["radius_um"] < 4.21)
     # one input at a time about the base: the half-capillary-number pair (flow / 2, G0 x 2)
     cases = load_sweep("straight-ld-sensitivity").combinations
     assert len(cases) == 9
