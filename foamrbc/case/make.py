@@ -211,6 +211,20 @@ def write_templates(scene: dict, case_dir: Path, subdir: str | None = None) -> d
     return values
 
 
+def _with_own_table(scene: dict, case_dir: Path) -> dict:
+    """The scene as the case keeps it: a table profile's own CSV (not a built-in one) is copied into
+    the case and named there, so the case runs, resumes and reports wherever it is moved."""
+    from ..scene.layout import GEOMETRY_DATA, profile_table
+
+    if scene["capillary"]["profile"] != "table":
+        return scene
+    source = profile_table(scene)
+    if source.parent.resolve() == GEOMETRY_DATA.resolve():
+        return scene
+    shutil.copyfile(source, case_dir / source.name)
+    return {**scene, "capillary": {**scene["capillary"], "table": source.name}}
+
+
 def make_case(scene: dict, case_dir: Path | str, *, force: bool = False, progress=print) -> dict:
     """Write the case for a resolved scene; return a summary (cell counts per zone, timings)."""
     case_dir = Path(case_dir)
@@ -227,7 +241,7 @@ def make_case(scene: dict, case_dir: Path | str, *, force: bool = False, progres
 
         # refuse an inconsistent oxygen section before meshing
         species_text = species_properties(scene, mechanism_for(scene).beta_molm3_per_Pa)
-    (case_dir / "scene.yaml").write_text(dump_scene(scene))
+    (case_dir / "scene.yaml").write_text(dump_scene(_with_own_table(scene, case_dir)))
     if not needs_mesh(scene) and "tweezers" in scene:
         from ..tweezers.case import write_tweezers_mesh
 

@@ -44,18 +44,24 @@ def capillary_profile(scene: dict):
             throat_length=cap["throat_length_um"] * UM,
             transition=cap["transition_um"] * UM,
         )
-    table = Path(cap["table"])
+    path = profile_table(scene)
+    try:
+        return TabulatedProfile.from_csv(path)
+    except ValueError as exc:
+        raise SceneError("capillary.table", str(path), f"a valid profile table ({exc})") from None
+
+
+def profile_table(scene: dict) -> Path:
+    """The CSV of a table profile: an absolute path, a file next to the scene, or a built-in one."""
+    table = Path(scene["capillary"]["table"])
     candidates = [table] if table.is_absolute() else []
     if scene.get("_base_dir"):
         candidates.append(Path(scene["_base_dir"]) / table)
     candidates.append(GEOMETRY_DATA / table)
     for path in candidates:
         if path.is_file():
-            try:
-                return TabulatedProfile.from_csv(path)
-            except ValueError as exc:
-                raise SceneError("capillary.table", str(path), f"a valid profile table ({exc})") from None
-    raise SceneError("capillary.table", cap["table"],
+            return path
+    raise SceneError("capillary.table", scene["capillary"]["table"],
                      "a CSV next to the scene or one of: " + ", ".join(p.name for p in GEOMETRY_DATA.glob("*.csv")))
 
 

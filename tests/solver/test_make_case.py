@@ -109,3 +109,27 @@ def test_mesh_quality_per_zone_on_a_made_case(tmp_path):
     assert sum(regions[z]["cells"] for z in ("plasma", "membrane_0", "cytosol_0")) == regions["mesh"]["cells"]
     for zone in ("plasma", "membrane_0", "cytosol_0"):
         assert regions[zone]["max_non_orthogonality_deg"] <= regions["mesh"]["max_non_orthogonality_deg"]
+
+
+def test_a_scene_of_its_own_radius_table_makes_a_case_that_keeps_the_table(tmp_path):
+    """make-case copies a user's profile CSV into the case: the case is read, run and resumed from its
+    own directory (it re-reads scene.yaml there), so a table next to the scene file must travel with it."""
+    import yaml
+
+    from foamrbc.case.rbc_case import RbcCase
+    from foamrbc.resources import scenes_dir
+    from foamrbc.scene.layout import capillary_profile
+
+    source = tmp_path / "scene"
+    source.mkdir()
+    (source / "narrowing.csv").write_text("x_um,radius_um\n-50,3.0\n10,3.0\n30,2.8\n50,2.8\n")
+    raw = yaml.safe_load((scenes_dir() / "smoke.yaml").read_text())
+    raw["capillary"].update({"profile": "table", "table": "narrowing.csv"})
+    (source / "scene.yaml").write_text(yaml.safe_dump(raw))
+    case = tmp_path / "elsewhere" / "case"
+    assert main(["make-case", str(source / "scene.yaml"), "-o", str(case)]) == 0
+    shutil.rmtree(source)  # the original table is gone: the case has its own
+    assert (case / "narrowing.csv").is_file()
+    scene = RbcCase(case).scene
+    assert scene["capillary"]["table"] == "narrowing.csv"
+    assert capillary_profile(scene).radius(40e-6) == pytest.approx(2.8e-6, rel=1e-12)
