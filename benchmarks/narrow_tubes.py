@@ -63,14 +63,15 @@ def tomaiuolo_lengths(diameter: float) -> pd.DataFrame:
     return data.assign(v_cell_m_s=data.v_cell_cm_per_s * 1e-2).sort_values("v_cell_m_s")
 
 
-def settling(case: Path) -> float:
-    """Relative change of the middle cell's length over the last SETTLING_CHECK_UM of its travel."""
+def settled_state(case: Path) -> tuple[float, float]:
+    """(relative change of the middle cell's length over the last SETTLING_CHECK_UM of its travel,
+    its membrane's outer area against the rest shape's at the last step, less 1)."""
     results = load(case)
     d = derive(results)
     k = middle_cell(results)
     x, length = d.cell_position_m[:, k], d.cell_length_m[:, k]
     earlier = np.searchsorted(x, x[-1] - SETTLING_CHECK_UM * UM)
-    return float(length[-1] / length[min(earlier, len(x) - 1)] - 1)
+    return float(length[-1] / length[min(earlier, len(x) - 1)] - 1), float(d.area_drift[-1, k])
 
 
 def hochmuth_tube(diameter: float) -> float | None:
@@ -90,7 +91,7 @@ def model_points(studies: list[Path]) -> tuple[pd.DataFrame, pd.DataFrame]:
     done["mu0_uN_m"] = (done["membrane.shear_modulus_Pa"] * done["membrane.thickness_um"]).round(2)
     done["v_cell_m_s"] = done["U_cell_m_s"]
     done["length_um"] = done["cell_length_m"] / UM
-    done["settling"] = [settling(path) for path in done.case_path]
+    done["settling"], done["area_drift_last"] = zip(*(settled_state(path) for path in done.case_path))
     return done.sort_values(["D_um", "mu0_uN_m", "v_cell_m_s"]), rest
 
 
@@ -103,7 +104,7 @@ def interpolate_log_v(data: pd.DataFrame, v: float, column: str) -> float:
 
 def tomaiuolo_table(model: pd.DataFrame) -> tuple[str, list[float]]:
     lines = ["| D | mu0 [uN/m] | U mean | v_cell [cm/s] | L model [um] | L measured [bar] [um] | "
-             "difference | in bar | L/D | area drift (max) | L change, last 20 um | remeshes |",
+             "difference | in bar | L/D | area change: last step (max) | L change, last 20 um | remeshes |",
              "|---|---:|---:|---:|---:|---|---:|---|---:|---:|---:|---:|"]
     differences = []
     for _, m in model[model.D_um.isin(TOMAIUOLO_TUBES)].iterrows():
@@ -119,7 +120,8 @@ def tomaiuolo_table(model: pd.DataFrame) -> tuple[str, list[float]]:
             inside = "yes" if low <= m.length_um <= high else "no"
         lines.append(f"| {m.D_um:g} µm | {m.mu0_uN_m:g} | {1e3 * m['flow.mean_velocity_m_s']:g} mm/s | "
                      f"{100 * m.v_cell_m_s:.3f} | {m.length_um:.2f} | {measured} | {diff} | {inside} | "
-                     f"{m.L_D:.3f} | {100 * m.area_drift_max:.1f} % | {100 * m.settling:+.2f} % | "
+                     f"{m.L_D:.3f} | {100 * m.area_drift_last:+.1f} % ({100 * m.area_drift_max:.1f} %) | "
+                     f"{100 * m.settling:+.2f} % | "
                      f"{int(m.remeshes)} |")
     return "\n".join(lines), differences
 

@@ -211,7 +211,11 @@ def _run_cells(rbc: RbcCase, scene: dict) -> None:
         print(f"{case}: stopped at t = {outcome.time_s:.6g} s on mesh quality ({outcome.reason}); everything "
               "computed is kept")
         return
-    raise FoamrbcError(f"rbcFoam stopped at t = {outcome.time_s:.6g} s: {outcome.reason}. Everything computed "
+    where = f"at t = {outcome.time_s:.6g} s"
+    if math.isnan(outcome.time_s):  # killed or crashed: no status, so say where its steps got to
+        last = rbc.last_step()
+        where = f"after t = {last['time_s']:.6g} s (its last recorded step)" if last else "before its first step"
+    raise FoamrbcError(f"rbcFoam stopped {where}: {outcome.reason}. Everything computed "
                        "so far is kept; `foamrbc run` again resumes from the last written time.")
 
 

@@ -188,3 +188,26 @@ def test_a_run_resumed_by_a_solver_with_other_columns_keeps_its_series(tmp_path)
         assert math.isnan(row["elastic_viscosity_factor"])
         assert all(row[k] == float(kept[k]) for k in names if k != "elastic_viscosity_factor")
     assert all(float(row["elastic_viscosity_factor"]) == 1.0 for row in rows[3:])
+
+
+def test_rbcfoam_killed_under_the_run_loop_is_reported_with_its_last_step(tmp_path):
+    """rbcFoam killed alone (as a batch system or a user does) writes no status; `foamrbc run` says where
+    its steps got to and how to resume, and the steps are kept."""
+    build(progress=lambda *_: None)
+    raw = load_scene("smoke")
+    base_dir = raw.pop("_base_dir", None)
+    raw["time"].update({"end_s": 0.05, "dt_s": 1e-4, "max_dt_s": 1e-4, "adaptive": False})
+    case = tmp_path / "smoke"
+    make_case(resolve(raw, base_dir=base_dir), case, progress=lambda *_: None)
+    proc = subprocess.Popen([sys.executable, "-m", "foamrbc.cli", "run", str(case)], start_new_session=True,
+                            stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    steps_csv = case / "postProcessing" / "rbcFoam" / "steps.csv"
+    deadline = time.time() + 300
+    while time.time() < deadline and not (steps_csv.exists() and len(steps_csv.read_text().splitlines()) >= 4):
+        time.sleep(0.2)
+    subprocess.run(["pkill", "-KILL", "-f", f"rbcFoam -case {case}"], check=False)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode != 0
+    last = _rows(case)[-1]["time_s"]
+    assert f"rbcFoam stopped after t = {last:.6g} s (its last recorded step)" in err, err[-2000:]
+    assert "resumes from the last written time" in err
