@@ -13,7 +13,7 @@ in foamrbc/validation/data, prints the page's tables in markdown and draws its t
   model lies inside the bar; a model velocity outside the measured range is not compared;
 * the same against Hochmuth et al. 1970 Fig. 6 (single cells in tubes of 4.5-10.7 um, the one
   nearest the model's within 0.25 um): the mean and standard deviation of the cells whose velocity
-  is within a factor 1.5 of the model's;
+  is within a factor 2 of the model's;
 * cell velocity against the pressure gradient, Tomaiuolo et al. 2009 Fig. 6: for a dilute suspension
   dP/L = 8 mu U_mean / R^2, so v_cell = (U_cell/U_mean) R^2 / (8 mu) dP/L; the measured slope (least
   squares through the origin) against the model's at the scene's medium viscosity, and the medium
@@ -42,8 +42,9 @@ from foamrbc.study.table import study_frame
 
 UM = 1e-6
 DATA = files("foamrbc.validation") / "data"
-#: Hochmuth's single cells counted as "at the model's velocity": within this factor of it
-HOCHMUTH_WINDOW = 1.5
+#: Hochmuth's single cells counted as "at the model's velocity": within this factor of it (his cells are
+#: few per tube, 4-23, spread over 0.03-1.9 mm/s)
+HOCHMUTH_WINDOW = 2.0
 #: the settled length is checked over this much travel before the end [um]
 SETTLING_CHECK_UM = 20.0
 #: a Hochmuth tube is compared with a model tube this close in diameter [um]
@@ -129,7 +130,7 @@ def tomaiuolo_table(model: pd.DataFrame) -> tuple[str, list[float]]:
 def hochmuth_table(model: pd.DataFrame) -> str:
     data = read("hochmuth1970_fig6_length_vs_velocity.csv")
     data["v_cell_m_s"] = data.v_cell_mm_per_s * 1e-3
-    lines = ["| model D | Hochmuth D | mu0 [uN/m] | v_cell [mm/s] | L model [um] | cells within x1.5 of v | "
+    lines = [f"| model D | Hochmuth D | mu0 [uN/m] | v_cell [mm/s] | L model [um] | cells within x{HOCHMUTH_WINDOW:g} of v | "
              "L measured, mean ± sd [um] | difference | within 1 sd |",
              "|---|---|---:|---:|---:|---:|---|---:|---|"]
     for _, m in model.iterrows():
