@@ -13,7 +13,7 @@ in foamrbc/validation/data, prints the page's tables in markdown and draws its t
   model lies inside the bar; a model velocity outside the measured range is not compared;
 * the same against Hochmuth et al. 1970 Fig. 6 (single cells in tubes of 4.5-10.7 um, the one
   nearest the model's within 0.25 um): the mean and standard deviation of the cells whose velocity
-  is within a factor 2 of the model's;
+  is within a factor 2 of the model's, where the model's lies inside the tube's measured range;
 * cell velocity against the pressure gradient, Tomaiuolo et al. 2009 Fig. 6: for a dilute suspension
   dP/L = 8 mu U_mean / R^2, so v_cell = (U_cell/U_mean) R^2 / (8 mu) dP/L; the measured slope (least
   squares through the origin) against the model's at the scene's medium viscosity, and the medium
@@ -137,8 +137,13 @@ def hochmuth_table(model: pd.DataFrame) -> str:
         tube = hochmuth_tube(m.D_um)
         if tube is None:
             continue
-        near = data[(data.D_tube_um == tube) & (data.v_cell_m_s >= m.v_cell_m_s / HOCHMUTH_WINDOW)
-                    & (data.v_cell_m_s <= m.v_cell_m_s * HOCHMUTH_WINDOW)]
+        cells = data[data.D_tube_um == tube]
+        if not cells.v_cell_m_s.min() <= m.v_cell_m_s <= cells.v_cell_m_s.max():
+            lines.append(f"| {m.D_um:g} µm | {tube:g} µm | {m.mu0_uN_m:g} | {1e3 * m.v_cell_m_s:.2f} | "
+                         f"{m.length_um:.2f} | | outside the measured velocities | | |")
+            continue
+        near = cells[(cells.v_cell_m_s >= m.v_cell_m_s / HOCHMUTH_WINDOW)
+                     & (cells.v_cell_m_s <= m.v_cell_m_s * HOCHMUTH_WINDOW)]
         if len(near) < 2:
             lines.append(f"| {m.D_um:g} µm | {tube:g} µm | {m.mu0_uN_m:g} | {1e3 * m.v_cell_m_s:.2f} | "
                          f"{m.length_um:.2f} | {len(near)} | too few cells | | |")
