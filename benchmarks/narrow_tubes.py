@@ -173,6 +173,19 @@ def pressure_table(model: pd.DataFrame) -> str:
     return "\n".join(lines)
 
 
+def _save(fig, ax, xlabel: str, ylabel: str, path: Path) -> Path:
+    import matplotlib.pyplot as plt
+
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def figures(model: pd.DataFrame, out: Path) -> list[Path]:
     import matplotlib
 
@@ -196,14 +209,7 @@ def figures(model: pd.DataFrame, out: Path) -> list[Path]:
             ax.plot(100 * group.v_cell_m_s, group.length_um, style, color=colour,
                     label=f"model, D = {diameter} µm, mu0 {mu0:g} µN/m")
     ax.set_xscale("log")
-    ax.set_xlabel("cell velocity [cm/s]")
-    ax.set_ylabel("cell length [µm]")
-    ax.legend(fontsize=7)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    paths.append(out / "validation-narrow-tube-length.png")
-    fig.savefig(paths[-1], dpi=120)
-    plt.close(fig)
+    paths.append(_save(fig, ax, "cell velocity [cm/s]", "cell length [µm]", out / "validation-narrow-tube-length.png"))
 
     fig, ax = plt.subplots(figsize=(6, 4))
     for diameter, colour in colours.items():
@@ -216,14 +222,8 @@ def figures(model: pd.DataFrame, out: Path) -> list[Path]:
             gradient = 8 * mu * group.v_cell_m_s / group.U_cell_over_U_mean / (diameter / 2 * UM) ** 2
             ax.plot(gradient / MMHG_PER_MM, 100 * group.v_cell_m_s, "s", color=colour, ms=8, alpha=0.6,
                     label=f"model, D = {diameter} µm (dilute: plasma dP/L)")
-    ax.set_xlabel("pressure gradient dP/L [mmHg/mm]")
-    ax.set_ylabel("cell velocity [cm/s]")
-    ax.legend(fontsize=7)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    paths.append(out / "validation-narrow-tube-pressure.png")
-    fig.savefig(paths[-1], dpi=120)
-    plt.close(fig)
+    paths.append(_save(fig, ax, "pressure gradient dP/L [mmHg/mm]", "cell velocity [cm/s]",
+                       out / "validation-narrow-tube-pressure.png"))
 
     tubes = sorted(t for t in {hochmuth_tube(d) for d in model.D_um} if t is not None)
     fig, axes = plt.subplots(1, len(tubes), figsize=(3.2 * len(tubes), 3.6), sharey=True, squeeze=False)
