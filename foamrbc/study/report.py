@@ -56,13 +56,23 @@ def _slug(column: str) -> str:
     return "".join(ch if ch.isalnum() or ch in "-_." else "_" for ch in column)
 
 
+def independent_keys(frame, keys: list[str]) -> list[str]:
+    """The swept keys less those fixed by an earlier one (a zipped group's followers: ``time.dt_s`` zipped
+    with ``flow.mean_velocity_m_s``), so a figure's curves and legend run over the study's axes."""
+    kept: list[str] = []
+    for key in keys:
+        if not any(frame.groupby(j, dropna=False)[key].nunique(dropna=False).max() <= 1 for j in kept):
+            kept.append(key)
+    return kept
+
+
 def figure(frame, keys: list[str], column: str, label: str, title: str):
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    x_key, others = keys[0], keys[1:]
+    x_key, *others = independent_keys(frame, keys)
     fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
     ok = frame[frame["state"] == "finished"]  # an interrupted case's numbers are not its result
     groups = ok.groupby(others, sort=False, dropna=False) if others else [((), ok)]

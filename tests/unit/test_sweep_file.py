@@ -179,3 +179,21 @@ def test_print_job_script_from_the_command_line(tmp_path, capsys):
     path = sweep_file(tmp_path, "base: smoke\nvary:\n  capillary.radius_um: [3.0, 3.5]\n")
     assert main(["sweep", str(path), "--cluster", "slurm", "--queue", "short", "--print-job-script"]) == 0
     assert "#SBATCH -p short" in capsys.readouterr().out
+
+
+def test_the_report_draws_a_zipped_group_as_one_axis():
+    import pandas as pd
+
+    from foamrbc.study.report import independent_keys
+
+    # radius zipped with its reference diameter, velocity zipped with its steps, times two moduli
+    rows = [{"capillary.radius_um": r, "flow.reference_diameter_um": 2 * r, "flow.mean_velocity_m_s": u,
+             "time.dt_s": 0.05 / u * 1e-6, "membrane.shear_modulus_Pa": g, "capillary.entrance_radius_um": e}
+            for r, e in ((2.35, 4.5), (4.25, None)) for u in (5e-4, 2e-3) for g in (56.5, 34.15)]
+    frame = pd.DataFrame(rows)
+    keys = list(rows[0])
+    assert independent_keys(frame, keys) == ["capillary.radius_um", "flow.mean_velocity_m_s",
+                                             "membrane.shear_modulus_Pa"]
+    # a product of two keys keeps both
+    assert independent_keys(frame, ["flow.mean_velocity_m_s", "membrane.shear_modulus_Pa"]) == [
+        "flow.mean_velocity_m_s", "membrane.shear_modulus_Pa"]
