@@ -1,11 +1,11 @@
-"""The model against red cells measured in glass tubes narrower than the cell (docs/validation/narrow-tubes.md).
+"""The model against red cells measured in glass tubes about their own size (docs/validation/narrow-tubes.md).
 
     foamrbc sweep narrow-tubes -o runs/narrow-tubes
     foamrbc sweep hochmuth-tubes -o runs/hochmuth-tubes
     .venv/bin/python benchmarks/narrow_tubes.py runs/narrow-tubes runs/hochmuth-tubes [--figures docs/figures]
 
 Reads the studies (any case still running or failed is listed, not used) and the measurements shipped
-in foamrbc/validation/data, prints the page's tables in markdown and draws its two figures:
+in foamrbc/validation/data, prints the page's tables in markdown and draws its three figures:
 
 * cell length against cell velocity, Tomaiuolo et al. 2009 Fig. 4 (6.6 and 4.7 um tubes, mean and
   error bar of the cells in each velocity class): the measured mean and bar ends interpolated at the
