@@ -69,7 +69,7 @@ def test_the_cell_enters_the_narrow_tube_and_elongates(tmp_path):
     assert diameter[inside].max() < 2 * tube
     assert np.all(length[inside] >= volume[inside] / (math.pi * tube**2))
     # it entered as a disc (L/D 0.33 at rest) and travels as a slug longer than it is wide (measured
-    # L/D 1.16 at the end; in the 3 um inlet it would stay a parachute, L/D ~ 0.5)
+    # L/D 1.16 at the end, against 0.35 still in the 3 um inlet)
     assert rows[0]["aspect_ratio_0"] < 0.6 and rows[-1]["aspect_ratio_0"] > 1.0
     # the cytosol's volume is held by the membrane's projection however much the tube squeezes it
     assert np.abs(volume / volume[0] - 1).max() < 1e-6
