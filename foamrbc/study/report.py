@@ -66,13 +66,15 @@ def independent_keys(frame, keys: list[str]) -> list[str]:
     return kept
 
 
-def figure(frame, keys: list[str], column: str, label: str, title: str):
+def figure(frame, axes: list[str], column: str, label: str, title: str):
+    """``column`` against the first of the study's axes (:func:`independent_keys`), one curve per
+    combination of the others."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    x_key, *others = independent_keys(frame, keys)
+    x_key, *others = axes
     fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
     ok = frame[frame["state"] == "finished"]  # an interrupted case's numbers are not its result
     groups = ok.groupby(others, sort=False, dropna=False) if others else [((), ok)]
@@ -108,8 +110,9 @@ def write_study_report(study: Path, out_dir: Path | None = None) -> Path:
     out_dir = Path(out_dir) if out_dir else study / "report"
     (out_dir / "figures").mkdir(parents=True, exist_ok=True)
     images = []
+    axes = independent_keys(frame, keys)
     for column, label in _drawn_columns(frame):
-        fig = figure(frame, keys, column, label, f"{record['study']}: {column}")
+        fig = figure(frame, axes, column, label, f"{record['study']}: {column}")
         png = out_dir / "figures" / f"{_slug(column)}.png"
         fig.savefig(png, dpi=110)
         plt.close(fig)
