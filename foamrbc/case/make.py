@@ -144,6 +144,7 @@ def _template_values(scene: dict, polymesh_dir: Path) -> dict:
         "law": scene["membrane"]["law"],
         "G0": scene["membrane"]["shear_modulus_Pa"],
         "C": scene["membrane"]["yeoh_C_Pa"] if scene["membrane"]["law"] == "yeoh" else 0,
+        "area_modulus": scene["membrane"]["area_modulus_Pa"],
         "n_cells": n,
         "last_cell": max(n - 1, 0),
         "flow_rate": f"{q:.10g}",

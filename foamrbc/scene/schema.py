@@ -104,6 +104,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "shear_modulus_Pa": _positive("G0 = mu0/h0 (seed: mu0 = 11.3 uN/m, h0 = 200 nm)", 56.5),
         "yeoh_C_Pa": _nonnegative("Yeoh C (seed: G0/30, after Mills et al. 2004)", 1.883),
         "thickness_um": _positive("membrane thickness h0 [um] (seed: 0.2)", 0.2),
+        "area_modulus_Pa": _nonnegative("area-dilation modulus K = K_a/h0 of the layer [Pa]; 0 (seed): no area "
+                                        "term, the solid gains area by thinning. Real cells: K_a = 0.288 N/m "
+                                        "(Evans, Waugh & Melnik 1976), K = 1.4e6 Pa", 0.0),
     },
     "fluid": {
         "plasma_viscosity_Pa_s": _positive("plasma viscosity (seed: 2 x water)", 2.0e-3),

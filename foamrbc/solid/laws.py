@@ -46,6 +46,9 @@ class YeohLaw:
 
 def law_from_membrane(membrane: dict) -> YeohLaw:
     """The law of a scene's ``membrane`` section (SI: Pa)."""
+    if membrane.get("area_modulus_Pa", 0.0):
+        raise ValueError(f"membrane.area_modulus_Pa = {membrane['area_modulus_Pa']!r}: the 3D solver has no area "
+                         "term; use 0 (the seed's solid) here, the area term is rbcFoam's")
     law = membrane["law"]
     if law == "yeoh":
         return YeohLaw(membrane["shear_modulus_Pa"], membrane["yeoh_C_Pa"])

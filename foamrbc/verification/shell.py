@@ -17,6 +17,12 @@ dσrr/dρ = 2 (σθθ − σrr)/ρ gives
     P = ∫_a^b 2 · 2 W1(λ) (λ² − λ⁻⁴) / ρ dρ,
 
 which :func:`inflation_pressure` integrates and :func:`outer_radius` inverts.
+
+With the law's area term (``membrane.area_modulus_Pa`` K; rbcFoam's ``areaModulus``) the layer's
+area stretch is Js = λ² (the radial map is equibiaxial in the shell's plane, the normal radial)
+and the term adds the in-plane tension K (Js − 1) Js to σθθ − σrr, so
+
+    P = ∫_a^b 2 [2 W1(λ) (λ² − λ⁻⁴) + K (λ² − 1) λ²] / ρ dρ.
 """
 
 from __future__ import annotations
@@ -50,7 +56,7 @@ def yeoh_w1(i1, shear_modulus: float, yeoh_c: float):
     return YeohLaw(shear_modulus, yeoh_c).W1(i1)
 
 
-def inflation_pressure(b: float, *, shear_modulus: float, yeoh_c: float,
+def inflation_pressure(b: float, *, shear_modulus: float, yeoh_c: float, area_modulus: float = 0.0,
                        inner_radius: float = INNER_RADIUS, outer_radius: float = OUTER_RADIUS) -> float:
     """Internal pressure [Pa] that holds the shell A..B at deformed outer radius b (quasi-static)."""
     big_a, big_b = inner_radius, outer_radius
@@ -63,11 +69,12 @@ def inflation_pressure(b: float, *, shear_modulus: float, yeoh_c: float,
     rho = 0.5 * (a + b) + 0.5 * (b - a) * nodes
     lam = rho / np.cbrt(rho**3 - a3 + big_a**3)
     i1 = 2 * lam**2 + lam**-4
-    integrand = 2 * 2 * yeoh_w1(i1, shear_modulus, yeoh_c) * (lam**2 - lam**-4) / rho
+    tension = 2 * yeoh_w1(i1, shear_modulus, yeoh_c) * (lam**2 - lam**-4) + area_modulus * (lam**2 - 1) * lam**2
+    integrand = 2 * tension / rho
     return float(0.5 * (b - a) * np.dot(weights, integrand))
 
 
-def outer_radius(pressure: float, *, shear_modulus: float, yeoh_c: float,
+def outer_radius(pressure: float, *, shear_modulus: float, yeoh_c: float, area_modulus: float = 0.0,
                  inner_radius: float = INNER_RADIUS, outer_radius: float = OUTER_RADIUS) -> float:
     """Deformed outer radius b [m] of the shell under the internal pressure P (inverse of the above).
 
@@ -76,7 +83,8 @@ def outer_radius(pressure: float, *, shear_modulus: float, yeoh_c: float,
     """
     from scipy.optimize import brentq
 
-    kw = dict(shear_modulus=shear_modulus, yeoh_c=yeoh_c, inner_radius=inner_radius, outer_radius=outer_radius)
+    kw = dict(shear_modulus=shear_modulus, yeoh_c=yeoh_c, area_modulus=area_modulus, inner_radius=inner_radius,
+              outer_radius=outer_radius)
     if pressure == 0:
         return outer_radius
     hi = 1.05 * outer_radius
@@ -188,6 +196,7 @@ class ShellCase:
     n_cells: int
     shear_modulus_Pa: float
     yeoh_C_Pa: float
+    area_modulus_Pa: float = 0.0
     inner_radius_m: float = INNER_RADIUS
     outer_radius_m: float = OUTER_RADIUS
     viscosity_Pa_s: float = 0.0
@@ -195,14 +204,15 @@ class ShellCase:
     info: dict = field(default_factory=dict)
 
 
-def _template_scene(shear_modulus, yeoh_c, end_s, dt_s, max_dt_s):
+def _template_scene(shear_modulus, yeoh_c, area_modulus, end_s, dt_s, max_dt_s):
     from foamrbc.scene import resolve
 
     # any small rbcFoam scene: only its dictionaries are kept, the mesh is replaced
     return resolve({"scene": "shell-inflation", "physics": {"frame": "ale"},
                     "capillary": {"radius_um": 3.0, "start_um": -10, "end_um": 10},
                     "cells": {"count": 1, "radius_um": 1.5, "mean_position_um": 0},
-                    "membrane": {"law": "yeoh", "shear_modulus_Pa": shear_modulus, "yeoh_C_Pa": yeoh_c},
+                    "membrane": {"law": "yeoh", "shear_modulus_Pa": shear_modulus, "yeoh_C_Pa": yeoh_c,
+                                 "area_modulus_Pa": area_modulus},
                     "mesh": {"size_um": 0.6, "upstream_margin_um": 2, "downstream_margin_um": 2},
                     "time": {"end_s": end_s, "dt_s": dt_s, "max_dt_s": max_dt_s, "adaptive": True,
                              "write_interval_s": end_s}})
@@ -210,6 +220,7 @@ def _template_scene(shear_modulus, yeoh_c, end_s, dt_s, max_dt_s):
 
 def make_shell_case(case, *, stretch: float | None = None, pressure: float | None = None, layers: int = 4,
                     angular_cells: int | None = None, shear_modulus: float = 56.5, yeoh_c: float = 56.5 / 30,
+                    area_modulus: float = 0.0,
                     viscosity: float | dict = 1e-3, end_s: float = 0.01, dt_s: float = 1e-5,
                     max_dt_s: float = 2e-4, tolerance: float = 1e-3, residual_tolerance: float | None = None,
                     elastic_viscosity_factor: float = 1.0, velocity_scale: float | None = None,
@@ -252,7 +263,7 @@ def make_shell_case(case, *, stretch: float | None = None, pressure: float | Non
     from foamrbc.mesh.polymesh import write_wedge_polymesh
 
     case = Path(case)
-    kw = dict(shear_modulus=shear_modulus, yeoh_c=yeoh_c)
+    kw = dict(shear_modulus=shear_modulus, yeoh_c=yeoh_c, area_modulus=area_modulus)
     if (stretch is None) == (pressure is None):
         raise ValueError("give exactly one of stretch and pressure")
     if pressure is None:
@@ -262,7 +273,7 @@ def make_shell_case(case, *, stretch: float | None = None, pressure: float | Non
     if velocity_scale is None:
         velocity_scale = shear_modulus * (OUTER_RADIUS - INNER_RADIUS) / max(mu.values()) / 100
 
-    scene = _template_scene(shear_modulus, yeoh_c, end_s, dt_s, max_dt_s)
+    scene = _template_scene(shear_modulus, yeoh_c, area_modulus, end_s, dt_s, max_dt_s)
     if case.exists() and any(case.iterdir()):
         raise FileExistsError(f"{case} exists and is not empty")
     with tempfile.TemporaryDirectory(prefix="shell-template-") as tmp:
@@ -304,7 +315,8 @@ def make_shell_case(case, *, stretch: float | None = None, pressure: float | Non
 
     return ShellCase(case=case, pressure_Pa=float(pressure), exact_outer_radius_m=exact, layers=layers,
                      angular_cells=mesh.info["structured"][1], n_cells=summary["n_cells"],
-                     shear_modulus_Pa=shear_modulus, yeoh_C_Pa=yeoh_c, viscosity_Pa_s=max(mu.values()),
+                     shear_modulus_Pa=shear_modulus, yeoh_C_Pa=yeoh_c, area_modulus_Pa=area_modulus,
+                     viscosity_Pa_s=max(mu.values()),
                      source_radius_m=source_radius, info={"mesh": summary})
 
 

@@ -85,6 +85,8 @@ def test_rendered_dictionaries_parse_and_carry_the_scene(tmp_path):
     law = FoamFile(case / "constant/membraneProperties")["mechanicalLaw"]
     assert law["type"] == "yeoh"
     assert law["G0"] == pytest.approx(56.5) and law["C"] == pytest.approx(1.883)
+    # the seed's solid has no area term
+    assert law["areaModulus"] == 0
 
 
 @needs_openfoam

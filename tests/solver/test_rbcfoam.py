@@ -91,6 +91,7 @@ def _broken(smoke_case, tmp_path, file, pattern, replacement):
         ("constant/membraneProperties", r"^\s*C\s+[^;]+;", "", "needs the entry 'C'"),
         ("constant/membraneProperties", r"^\s*type\s+yeoh;", "    type yoeh;", "yoeh"),
         ("constant/membraneProperties", r"^nCells\s+1;", "nCells 2;", "membrane_1"),
+        ("constant/membraneProperties", r"^\s*areaModulus\s+[^;]+;", "    areaModulus -5;", "'areaModulus' = -5"),
         ("constant/transportProperties", r"cytosol\s*\{\s*mu [^;]+;", "cytosol  { mu -1;", "cytosol.mu"),
     ],
 )

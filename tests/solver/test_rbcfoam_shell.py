@@ -67,6 +67,23 @@ def test_exact_pressure_matches_a_quadrature_in_the_stretch():
         assert inflation_pressure(b, **LAW) == pytest.approx(value, rel=1e-10)
 
 
+def test_exact_area_term_is_the_laplace_law_of_a_thin_shell():
+    # The area term alone is an in-plane tension K (Js - 1) Js on the current thickness
+    # h = h0/Js: K h0 (l^2 - 1) per unit length, so a thin shell holds P = 2 K h0 (l^2 - 1)/b
+    # (Laplace), to O(H/R). The shear part is the one of the exact solution above, subtracted.
+    k = 100 * G0
+    thin = dict(inner_radius=0.999 * OUTER_RADIUS, outer_radius=OUTER_RADIUS)
+    h0 = 0.001 * OUTER_RADIUS
+    for lam in (1.01, 1.1, 1.2):
+        b = lam * OUTER_RADIUS
+        area_part = (inflation_pressure(b, **LAW, area_modulus=k, **thin)
+                     - inflation_pressure(b, **LAW, **thin))
+        assert area_part == pytest.approx(2 * k * h0 * (lam**2 - 1) / b, rel=5e-3)
+    # and the inverse holds with it
+    p = inflation_pressure(1.1 * OUTER_RADIUS, **LAW, area_modulus=k)
+    assert outer_radius(p, **LAW, area_modulus=k) == pytest.approx(1.1 * OUTER_RADIUS, rel=1e-12)
+
+
 def test_exact_outer_radius_inverts_the_pressure():
     for stretch in (1.1, 1.3):
         p = inflation_pressure(stretch * OUTER_RADIUS, **LAW)
@@ -134,12 +151,13 @@ def inflated(tmp_path_factory):
     build(progress=lambda *_: None)
     runs = {}
 
-    def get(stretch, **kw):
-        if stretch not in runs:
-            case = tmp_path_factory.mktemp(f"shell-{stretch:g}") / "case"
-            shell = make_shell_case(case, stretch=stretch, **kw)
-            runs[stretch] = (shell, run_shell_case(shell))
-        return runs[stretch]
+    def get(stretch, area_modulus=0.0, **kw):
+        key = (stretch, area_modulus)
+        if key not in runs:
+            case = tmp_path_factory.mktemp(f"shell-{stretch:g}-K{area_modulus:g}") / "case"
+            shell = make_shell_case(case, stretch=stretch, area_modulus=area_modulus, **kw)
+            runs[key] = (shell, run_shell_case(shell))
+        return runs[key]
 
     return get
 
@@ -191,6 +209,19 @@ def test_outer_radius_at_30_percent_stretch(inflated):
     # above exact, drift 1.8e-3, shell volume kept to 8e-13. Before rbcFoam took F from the points
     # and held the membrane cells' volumes, this stopped for remeshing at 3-5 ms, 3-5 % short.
     _check_inflated(*inflated(1.3, end_s=0.03, elastic_viscosity_factor=2.0, residual_tolerance=1e-2))
+
+
+@pytest.mark.openfoam
+@pytest.mark.build
+@pytest.mark.slow
+def test_outer_radius_at_10_percent_stretch_with_the_area_term(inflated):
+    # The law's area term (K = 10 G0) on the same case: the exact pressure is 7x the shear-only
+    # one, and the radius it holds is held to the same 1 %, which checks the term's stress and
+    # the reference normals (radial here). Measured: +0.11 % (shear only +0.12 %), 73 steps in
+    # 17 s; without the term's share of the implicit elastic viscosity, 501 steps.
+    shell, result = inflated(1.1, area_modulus=10 * G0)
+    assert shell.pressure_Pa > 5 * inflation_pressure(1.1 * OUTER_RADIUS, **LAW)
+    _check_inflated(shell, result)
 
 
 # -- 3D against 2D ------------------------------------------------------------------------------

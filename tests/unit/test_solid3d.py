@@ -95,3 +95,12 @@ def test_inflated_thick_yeoh_shell_matches_the_exact_pressure(stretch, order, si
     assert r.outer_radius_um == pytest.approx(stretch * OUTER_RADIUS / UM, rel=1e-3 if order == 1 else 3e-3)
     assert abs(r.cavity_volume_error) < 1e-9
     assert r.max_element_volume_error < 1e-6
+
+
+def test_3d_solver_refuses_the_area_term_naming_the_key():
+    from foamrbc.solid.laws import law_from_membrane
+
+    membrane = {"law": "yeoh", "shear_modulus_Pa": 56.5, "yeoh_C_Pa": 1.883, "area_modulus_Pa": 565.0}
+    with pytest.raises(ValueError, match="membrane.area_modulus_Pa = 565.0"):
+        law_from_membrane(membrane)
+    assert law_from_membrane({**membrane, "area_modulus_Pa": 0.0}).shear_modulus == 56.5

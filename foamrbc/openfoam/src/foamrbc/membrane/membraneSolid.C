@@ -68,6 +68,55 @@ Foam::membraneSolid::membraneSolid(const fvMesh& mesh)
             << " points, the mesh " << mesh.nPoints()
             << exit(FatalError);
     }
+    findReferenceNormals();
+}
+
+
+void Foam::membraneSolid::findReferenceNormals()
+{
+    referenceNormals_.setSize(mesh_.nCells(), Zero);
+    if (law_->areaModulus() <= 0)
+    {
+        return;
+    }
+    const faceList& faces = mesh_.faces();
+    forAll(membraneCells_, k)
+    {
+        const labelList& outer = outerFaces_[k];
+        if (outer.empty())
+        {
+            FatalErrorInFunction
+                << "membrane_" << k << " has no face on the plasma: the area "
+                << "term needs the cell's outer surface" << exit(FatalError);
+        }
+        pointField centres(outer.size());
+        vectorField normals(outer.size());
+        forAll(outer, i)
+        {
+            const face& f = faces[outer[i]];
+            centres[i] = f.centre(referencePoints_);
+            normals[i] = f.unitNormal(referencePoints_);
+        }
+        for (const label celli : membraneCells_[k])
+        {
+            const labelList& pts = mesh_.cellPoints()[celli];
+            point X(Zero);
+            for (const label p : pts) X += referencePoints_[p];
+            X /= pts.size();
+            label nearest = 0;
+            scalar best = GREAT;
+            forAll(centres, i)
+            {
+                const scalar d = magSqr(centres[i] - X);
+                if (d < best)
+                {
+                    best = d;
+                    nearest = i;
+                }
+            }
+            referenceNormals_[celli] = normals[nearest];
+        }
+    }
 }
 
 
@@ -209,8 +258,8 @@ Foam::label Foam::membraneSolid::stress
             ++nInverted;
             continue;
         }
-        tau[celli] = law_->stress(F);
-        secantModulus[celli] = law_->secantShearModulus(mechanicalLaw::isochoricI1(F));
+        tau[celli] = law_->stress(F, referenceNormals_[celli]);
+        secantModulus[celli] = law_->secantModulus(F, referenceNormals_[celli]);
     }
     tau.correctBoundaryConditions();
     secantModulus.correctBoundaryConditions();

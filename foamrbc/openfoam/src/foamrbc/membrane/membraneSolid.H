@@ -17,6 +17,11 @@ Description
     only membrane points are used). Without that file it is the initial mesh,
     i.e. the cell starts unstressed. A pre-stressed start writes a
     pointReference whose membrane points differ from the mesh.
+
+    The law's optional area term needs the membrane's normal in the
+    reference configuration; each membrane cell takes that of the nearest
+    face of the cell's outer surface there (the layer is 3-5 cells thick, so
+    the nearest outer face lies straight across it).
 \*---------------------------------------------------------------------------*/
 
 #ifndef foamrbc_membraneSolid_H
@@ -56,7 +61,14 @@ class membraneSolid
     //- Reference positions of all points (used at membrane points)
     pointField referencePoints_;
 
+    //- Reference unit normal of the membrane at each membrane cell (zero
+    //  elsewhere; only with the law's area term): that of the nearest outer
+    //  face in the reference configuration
+    vectorField referenceNormals_;
+
     void findZones();
+
+    void findReferenceNormals();
 
 public:
 
@@ -76,6 +88,7 @@ public:
     const bitSet& isMembraneCell() const { return isMembraneCell_; }
     const bitSet& isMembranePoint() const { return isMembranePoint_; }
     const pointField& referencePoints() const { return referencePoints_; }
+    const vectorField& referenceNormals() const { return referenceNormals_; }
 
     //- Least-squares deformation gradient of a membrane cell for the
     //  point positions x

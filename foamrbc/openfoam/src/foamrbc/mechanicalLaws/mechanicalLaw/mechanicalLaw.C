@@ -9,7 +9,8 @@ namespace Foam
 
 Foam::mechanicalLaw::mechanicalLaw(const dictionary& dict)
 :
-    dict_(dict)
+    dict_(dict),
+    areaModulus_(dict.found("areaModulus") ? readModulus("areaModulus", true) : 0)
 {}
 
 
@@ -62,9 +63,36 @@ Foam::scalar Foam::mechanicalLaw::isochoricI1(const tensor& F)
 }
 
 
-Foam::symmTensor Foam::mechanicalLaw::stress(const tensor& F) const
+Foam::scalar Foam::mechanicalLaw::areaStretch(const tensor& F, const vector& N)
+{
+    const scalar J = det(F);
+    // Fbar^-T N = J^(1/3) F^-T N
+    return cbrt(max(J, SMALL))*mag(inv(F).T() & N);
+}
+
+
+Foam::symmTensor Foam::mechanicalLaw::stress(const tensor& F, const vector& N) const
 {
     const scalar J = det(F);
     const symmTensor Bbar(pow(max(J, SMALL), -2.0/3.0)*symm(F & F.T()));
-    return 2*W1(tr(Bbar))*dev(Bbar);
+    symmTensor tau(2*W1(tr(Bbar))*dev(Bbar));
+    if (areaModulus_ > 0)
+    {
+        const vector m(inv(F).T() & N);
+        const scalar Js = cbrt(max(J, SMALL))*mag(m);
+        const vector n(m/max(mag(m), VSMALL));
+        tau -= areaModulus_*(Js - 1)*Js*dev(sqr(n));
+    }
+    return tau;
+}
+
+
+Foam::scalar Foam::mechanicalLaw::secantModulus(const tensor& F, const vector& N) const
+{
+    const scalar shear = 2*W1(isochoricI1(F));
+    if (areaModulus_ <= 0)
+    {
+        return shear;
+    }
+    return shear + areaModulus_*(2*areaStretch(F, N) - 1)/3;
 }

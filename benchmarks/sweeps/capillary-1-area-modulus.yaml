@@ -1,0 +1,10 @@
+sweep: capillary-1-area-modulus
+description: |
+  The capillary-1 transit with the membrane's area-dilation term (membrane.area_modulus_Pa K,
+  K_a = K h0) against the seed's solid (K = 0), whose outer area grows by thinning: K = 30 and
+  100 G0 (K_a = 0.34 and 1.13 mN/m). Real cells have K_a ~ 0.45 N/m, 4e4 G0 h0, beyond what the
+  time stepping affords; the question is whether the transit's L/D, U_cell/U_mean and excess
+  resistance have converged in K once the area is kept within 1 %. docs/validation/area-keeping.md.
+base: capillary-1
+vary:
+  membrane.area_modulus_Pa: [0.0, 1695.0, 5650.0]
