@@ -4,6 +4,12 @@
     foamrbc sweep hochmuth-tubes -o runs/hochmuth-tubes
     .venv/bin/python benchmarks/narrow_tubes.py runs/narrow-tubes runs/hochmuth-tubes [--figures docs/figures]
 
+with the area term beside them (docs/validation/area-keeping.md):
+
+    foamrbc sweep benchmarks/sweeps/narrow-tubes-area.yaml -o runs/narrow-tubes-area
+    foamrbc sweep benchmarks/sweeps/hochmuth-tubes-area.yaml -o runs/hochmuth-tubes-area
+    .venv/bin/python benchmarks/narrow_tubes.py runs/narrow-tubes runs/hochmuth-tubes runs/*-area
+
 Reads the studies (any case still running or failed is listed, not used) and the measurements shipped
 in foamrbc/validation/data, prints the page's tables in markdown and draws its three figures:
 
@@ -53,6 +59,9 @@ HOCHMUTH_TUBES = (4.5, 6.2, 6.7, 7.6, 8.0, 8.5, 9.7, 10.7)
 #: Tomaiuolo et al. 2009's tubes
 TOMAIUOLO_TUBES = (6.6, 4.7)
 MMHG_PER_MM = 133.322e3  # Pa/m
+#: a membrane is its mu0 and, with the area term, its K_a = K h0
+MEMBRANE_HEADER = "membrane: mu0 [uN/m], K_a [mN/m]"
+STYLES = ("-s", "--^", "-.o", ":d")
 
 
 def read(name: str) -> pd.DataFrame:
@@ -90,10 +99,15 @@ def model_points(studies: list[Path]) -> tuple[pd.DataFrame, pd.DataFrame]:
     rest = frame[frame.state != "finished"][["case", "state", "reason"]]
     done["D_um"] = (2 * done["capillary.radius_um"]).round(2)
     done["mu0_uN_m"] = (done["membrane.shear_modulus_Pa"] * done["membrane.thickness_um"]).round(2)
+    # studies made before the area term have no such column: the seed's solid
+    area = done.get("membrane.area_modulus_Pa", pd.Series(0.0, index=done.index)).fillna(0.0)
+    done["Ka_mN_m"] = (area * done["membrane.thickness_um"] * 1e-3).round(3)
+    done["membrane"] = [f"{mu0:g}" if ka == 0 else f"{mu0:g}, K_a {ka:g}"
+                        for mu0, ka in zip(done.mu0_uN_m, done.Ka_mN_m)]
     done["v_cell_m_s"] = done["U_cell_m_s"]
     done["length_um"] = done["cell_length_m"] / UM
     done["settling"], done["area_drift_last"] = zip(*(settled_state(path) for path in done.case_path))
-    return done.sort_values(["D_um", "mu0_uN_m", "v_cell_m_s"]), rest
+    return done.sort_values(["D_um", "mu0_uN_m", "Ka_mN_m", "v_cell_m_s"]), rest
 
 
 def interpolate_log_v(data: pd.DataFrame, v: float, column: str) -> float:
@@ -104,7 +118,7 @@ def interpolate_log_v(data: pd.DataFrame, v: float, column: str) -> float:
 
 
 def tomaiuolo_table(model: pd.DataFrame) -> tuple[str, list[float]]:
-    lines = ["| D | mu0 [uN/m] | U mean | v_cell [cm/s] | L model [um] | L measured [bar] [um] | "
+    lines = [f"| D | {MEMBRANE_HEADER} | U mean | v_cell [cm/s] | L model [um] | L measured [bar] [um] | "
              "difference | in bar | L/D | area change: last step (max) | L change, last 20 um | remeshes |",
              "|---|---:|---:|---:|---:|---|---:|---|---:|---:|---:|---:|"]
     differences = []
@@ -119,7 +133,7 @@ def tomaiuolo_table(model: pd.DataFrame) -> tuple[str, list[float]]:
             differences.append(m.length_um / mean - 1)
             diff = f"{100 * differences[-1]:+.1f} %"
             inside = "yes" if low <= m.length_um <= high else "no"
-        lines.append(f"| {m.D_um:g} µm | {m.mu0_uN_m:g} | {1e3 * m['flow.mean_velocity_m_s']:g} mm/s | "
+        lines.append(f"| {m.D_um:g} µm | {m.membrane} | {1e3 * m['flow.mean_velocity_m_s']:g} mm/s | "
                      f"{100 * m.v_cell_m_s:.3f} | {m.length_um:.2f} | {measured} | {diff} | {inside} | "
                      f"{m.L_D:.3f} | {100 * m.area_drift_last:+.1f} % ({100 * m.area_drift_max:.1f} %) | "
                      f"{100 * m.settling:+.2f} % | "
@@ -130,7 +144,7 @@ def tomaiuolo_table(model: pd.DataFrame) -> tuple[str, list[float]]:
 def hochmuth_table(model: pd.DataFrame) -> str:
     data = read("hochmuth1970_fig6_length_vs_velocity.csv")
     data["v_cell_m_s"] = data.v_cell_mm_per_s * 1e-3
-    lines = [f"| model D | Hochmuth D | mu0 [uN/m] | v_cell [mm/s] | L model [um] | cells within x{HOCHMUTH_WINDOW:g} of v | "
+    lines = [f"| model D | Hochmuth D | {MEMBRANE_HEADER} | v_cell [mm/s] | L model [um] | cells within x{HOCHMUTH_WINDOW:g} of v | "
              "L measured, mean ± sd [um] | difference | within 1 sd |",
              "|---|---|---:|---:|---:|---:|---|---:|---|"]
     for _, m in model.iterrows():
@@ -156,10 +170,10 @@ def hochmuth_table(model: pd.DataFrame) -> str:
 
 
 def pressure_table(model: pd.DataFrame) -> str:
-    lines = ["| D | mu0 [uN/m] | measured v/(dP/L) [cm/s per mmHg/mm] | model U_cell/U_mean | "
+    lines = [f"| D | {MEMBRANE_HEADER} | measured v/(dP/L) [cm/s per mmHg/mm] | model U_cell/U_mean | "
              "model v/(dP/L) at the scene's medium | medium viscosity the data imply [mPa s] |",
              "|---|---:|---:|---:|---:|---:|"]
-    for (diameter, mu0), group in model[model.D_um.isin(TOMAIUOLO_TUBES)].groupby(["D_um", "mu0_uN_m"]):
+    for (diameter, mu0), group in model[model.D_um.isin(TOMAIUOLO_TUBES)].groupby(["D_um", "membrane"]):
         data = read(f"tomaiuolo2009_fig6_velocity_vs_pressure_gradient_D{diameter}um.csv")
         g, v = data.dP_over_L_mmHg_per_mm.to_numpy(), data.v_cell_cm_per_s.to_numpy()
         measured = float(g @ v / (g @ g))  # cm/s per mmHg/mm
@@ -170,6 +184,26 @@ def pressure_table(model: pd.DataFrame) -> str:
         implied = ratio * radius**2 / (8 * measured / 100 / MMHG_PER_MM)
         lines.append(f"| {diameter:g} µm | {mu0:g} | {measured:.4f} | {ratio:.3f} (±{group.U_cell_over_U_mean.std():.3f}) | "
                      f"{model_slope:.4f} | {1e3 * implied:.2f} |")
+    return "\n".join(lines)
+
+
+def area_term_table(model: pd.DataFrame) -> str:
+    """Each case with the area term beside the same tube, flow and mu0 without it."""
+    lines = ["| D | U mean | mu0 [uN/m] | K_a [mN/m] | L [um]: without, with | L/D: without, with | "
+             "v_cell [mm/s]: without, with | area change, last step (max): without | with |",
+             "|---|---:|---:|---:|---|---|---|---:|---:|"]
+    keys = ["D_um", "flow.mean_velocity_m_s", "mu0_uN_m"]
+    plain = model[model.Ka_mN_m == 0].set_index(keys)
+    for _, m in model[model.Ka_mN_m > 0].iterrows():
+        key = tuple(m[k] for k in keys)
+        if key not in plain.index:
+            continue
+        p = plain.loc[[key]].iloc[0]
+        lines.append(f"| {m.D_um:g} µm | {1e3 * key[1]:g} mm/s | {m.mu0_uN_m:g} | {m.Ka_mN_m:g} | "
+                     f"{p.length_um:.2f}, {m.length_um:.2f} ({100 * (m.length_um / p.length_um - 1):+.1f} %) | "
+                     f"{p.L_D:.3f}, {m.L_D:.3f} | {1e3 * p.v_cell_m_s:.3f}, {1e3 * m.v_cell_m_s:.3f} | "
+                     f"{100 * p.area_drift_last:+.1f} % ({100 * p.area_drift_max:.1f} %) | "
+                     f"{100 * m.area_drift_last:+.2f} % ({100 * m.area_drift_max:.2f} %) |")
     return "\n".join(lines)
 
 
@@ -205,9 +239,9 @@ def figures(model: pd.DataFrame, out: Path) -> list[Path]:
         near = hochmuth[hochmuth.D_tube_um == hochmuth_tube(diameter)]
         ax.plot(near.v_cell_mm_per_s / 10, near.length_um, "x", color=colour, alpha=0.4,
                 label=f"Hochmuth 1970, D = {hochmuth_tube(diameter)} µm")
-        for (mu0, group), style in zip(model[model.D_um == diameter].groupby("mu0_uN_m"), ("-s", "--^")):
+        for (membrane, group), style in zip(model[model.D_um == diameter].groupby("membrane"), STYLES):
             ax.plot(100 * group.v_cell_m_s, group.length_um, style, color=colour,
-                    label=f"model, D = {diameter} µm, mu0 {mu0:g} µN/m")
+                    label=f"model, D = {diameter} µm, {membrane}")
     ax.set_xscale("log")
     paths.append(_save(fig, ax, "cell velocity [cm/s]", "cell length [µm]", out / "validation-narrow-tube-length.png"))
 
@@ -231,8 +265,8 @@ def figures(model: pd.DataFrame, out: Path) -> list[Path]:
         near = hochmuth[hochmuth.D_tube_um == tube]
         ax.plot(near.v_cell_mm_per_s, near.length_um, "x", color="k", label=f"Hochmuth 1970, {tube} µm")
         for diameter, group in model[model.D_um.map(hochmuth_tube) == tube].groupby("D_um"):
-            for (mu0, cells), style in zip(group.groupby("mu0_uN_m"), ("-s", "--^")):
-                ax.plot(1e3 * cells.v_cell_m_s, cells.length_um, style, label=f"model {diameter:g} µm, mu0 {mu0:g}")
+            for (membrane, cells), style in zip(group.groupby("membrane"), STYLES):
+                ax.plot(1e3 * cells.v_cell_m_s, cells.length_um, style, label=f"model {diameter:g} µm, {membrane}")
         ax.set_xlabel("cell velocity [mm/s]")
         ax.set_title(f"D = {tube} µm", fontsize=9)
         ax.legend(fontsize=6)
@@ -266,6 +300,9 @@ def main(argv=None) -> int:
     print(hochmuth_table(model))
     print("\n### Cell velocity against pressure gradient: Tomaiuolo et al. 2009, Fig. 6\n")
     print(pressure_table(model))
+    if (model.Ka_mN_m > 0).any():
+        print("\n### The membrane's area term against the seed's solid (same tube, flow and mu0)\n")
+        print(area_term_table(model))
     if args.figures:
         args.figures.mkdir(parents=True, exist_ok=True)
         for path in figures(model, args.figures):
