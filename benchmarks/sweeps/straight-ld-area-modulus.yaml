@@ -1,0 +1,16 @@
+sweep: straight-ld-area-modulus
+description: |
+  Has the straight-tube L/D converged in the area modulus? The seed cell in the straight 8.5 um
+  tube of straight-ld-sensitivity's base (capillary-1's straight part: 0.5 mm/s, G0 56.5 Pa,
+  C = G0/30, 0.7 um mesh, 250 um of tube), with the membrane's area term K = 10, 30 and 60 G0
+  (K_a 0.11, 0.34, 0.68 mN/m). K = 0 is that study's base (L/D 0.6410).
+  docs/validation/area-keeping.md.
+base: capillary-1
+set:
+  capillary.profile: constant
+  capillary.radius_um: 4.25
+  capillary.start_um: -700
+  capillary.end_um: -450
+  time.write_interval_s: 0.02
+vary:
+  membrane.area_modulus_Pa: [565.0, 1695.0, 3390.0]
