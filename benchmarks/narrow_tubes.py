@@ -173,7 +173,7 @@ def pressure_table(model: pd.DataFrame) -> str:
     lines = [f"| D | {MEMBRANE_HEADER} | measured v/(dP/L) [cm/s per mmHg/mm] | model U_cell/U_mean | "
              "model v/(dP/L) at the scene's medium | medium viscosity the data imply [mPa s] |",
              "|---|---:|---:|---:|---:|---:|"]
-    for (diameter, mu0), group in model[model.D_um.isin(TOMAIUOLO_TUBES)].groupby(["D_um", "membrane"]):
+    for (diameter, membrane), group in model[model.D_um.isin(TOMAIUOLO_TUBES)].groupby(["D_um", "membrane"]):
         data = read(f"tomaiuolo2009_fig6_velocity_vs_pressure_gradient_D{diameter}um.csv")
         g, v = data.dP_over_L_mmHg_per_mm.to_numpy(), data.v_cell_cm_per_s.to_numpy()
         measured = float(g @ v / (g @ g))  # cm/s per mmHg/mm
@@ -182,7 +182,7 @@ def pressure_table(model: pd.DataFrame) -> str:
         mu = float(group["fluid.plasma_viscosity_Pa_s"].iloc[0])
         model_slope = ratio * radius**2 / (8 * mu) * MMHG_PER_MM * 100  # cm/s per mmHg/mm
         implied = ratio * radius**2 / (8 * measured / 100 / MMHG_PER_MM)
-        lines.append(f"| {diameter:g} µm | {mu0:g} | {measured:.4f} | {ratio:.3f} (±{group.U_cell_over_U_mean.std():.3f}) | "
+        lines.append(f"| {diameter:g} µm | {membrane} | {measured:.4f} | {ratio:.3f} (±{group.U_cell_over_U_mean.std():.3f}) | "
                      f"{model_slope:.4f} | {1e3 * implied:.2f} |")
     return "\n".join(lines)
 
