@@ -153,17 +153,17 @@ def hochmuth_table(model: pd.DataFrame) -> str:
             continue
         cells = data[data.D_tube_um == tube]
         if not cells.v_cell_m_s.min() <= m.v_cell_m_s <= cells.v_cell_m_s.max():
-            lines.append(f"| {m.D_um:g} µm | {tube:g} µm | {m.mu0_uN_m:g} | {1e3 * m.v_cell_m_s:.2f} | "
+            lines.append(f"| {m.D_um:g} µm | {tube:g} µm | {m.membrane} | {1e3 * m.v_cell_m_s:.2f} | "
                          f"{m.length_um:.2f} | | outside the measured velocities | | |")
             continue
         near = cells[(cells.v_cell_m_s >= m.v_cell_m_s / HOCHMUTH_WINDOW)
                      & (cells.v_cell_m_s <= m.v_cell_m_s * HOCHMUTH_WINDOW)]
         if len(near) < 2:
-            lines.append(f"| {m.D_um:g} µm | {tube:g} µm | {m.mu0_uN_m:g} | {1e3 * m.v_cell_m_s:.2f} | "
+            lines.append(f"| {m.D_um:g} µm | {tube:g} µm | {m.membrane} | {1e3 * m.v_cell_m_s:.2f} | "
                          f"{m.length_um:.2f} | {len(near)} | too few cells | | |")
             continue
         mean, sd = near.length_um.mean(), near.length_um.std(ddof=1)
-        lines.append(f"| {m.D_um:g} µm | {tube:g} µm | {m.mu0_uN_m:g} | {1e3 * m.v_cell_m_s:.2f} | "
+        lines.append(f"| {m.D_um:g} µm | {tube:g} µm | {m.membrane} | {1e3 * m.v_cell_m_s:.2f} | "
                      f"{m.length_um:.2f} | {len(near)} | {mean:.2f} ± {sd:.2f} | "
                      f"{100 * (m.length_um / mean - 1):+.1f} % | {'yes' if abs(m.length_um - mean) <= sd else 'no'} |")
     return "\n".join(lines)
