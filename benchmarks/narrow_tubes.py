@@ -60,7 +60,7 @@ HOCHMUTH_TUBES = (4.5, 6.2, 6.7, 7.6, 8.0, 8.5, 9.7, 10.7)
 TOMAIUOLO_TUBES = (6.6, 4.7)
 MMHG_PER_MM = 133.322e3  # Pa/m
 #: a membrane is its mu0 and, with the area term, its K_a = K h0
-MEMBRANE_HEADER = "membrane: mu0 [uN/m], K_a [mN/m]"
+MEMBRANE_HEADER = "membrane (mu0 in uN/m)"
 STYLES = ("-s", "--^", "-.o", ":d")
 
 
@@ -102,7 +102,7 @@ def model_points(studies: list[Path]) -> tuple[pd.DataFrame, pd.DataFrame]:
     # studies made before the area term have no such column: the seed's solid
     area = done.get("membrane.area_modulus_Pa", pd.Series(0.0, index=done.index)).fillna(0.0)
     done["Ka_mN_m"] = (area * done["membrane.thickness_um"] * 1e-3).round(3)
-    done["membrane"] = [f"{mu0:g}" if ka == 0 else f"{mu0:g}, K_a {ka:g}"
+    done["membrane"] = [f"mu0 {mu0:g}" if ka == 0 else f"mu0 {mu0:g}, K_a {ka:g} mN/m"
                         for mu0, ka in zip(done.mu0_uN_m, done.Ka_mN_m)]
     done["v_cell_m_s"] = done["U_cell_m_s"]
     done["length_um"] = done["cell_length_m"] / UM
