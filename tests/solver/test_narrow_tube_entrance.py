@@ -92,10 +92,9 @@ def test_the_area_term_keeps_the_squeezed_cells_area(entered):
     """The seed's solid gains area by thinning as the tube squeezes it; the membrane's area term
     (K = 30 G0, docs/validation/area-keeping.md) resists that. By the linear estimate the area
     strain goes as the tension over K_a plus the ~3 mu0 the shear modulus gives the solid, so 30 G0
-    should cut it ~11x; the outer surface also changes by ~h/2 times the change of the integrated
-    mean curvature, which the term does not hold (measured: outer area +1.7 %, inner -0.1 % at the
-    last written mesh). The test asks for a 4x cut. Measured: at most 6.4 % without the term,
-    1.1 % with it (5.8x)."""
+    should cut it ~11x at the same tension; the shape, and so the tension, differ between the two
+    runs, so the test asks for a 4x cut. Measured: at most 6.4 % without the term, 1.1 % with it
+    (5.8x)."""
     _, plain = entered()
     scene, kept = entered(30 * 56.5)
     assert scene["membrane"]["area_modulus_Pa"] == pytest.approx(1695.0)
