@@ -159,6 +159,7 @@ def _template_values(scene: dict, polymesh_dir: Path) -> dict:
         "area_modulus": scene["membrane"]["area_modulus_Pa"],
         "n_cells": n,
         "last_cell": max(n - 1, 0),
+        "mesh_motion": _mesh_motion(scene),
         "flow_rate": f"{q:.10g}",
         "outlet_velocity": _outlet_velocity_bc(scene, polymesh_dir, float(profile.radius(win.x_max)), q),
         "inlet_velocity": "type cyclic;" if periodic else "type zeroGradient;",
@@ -191,6 +192,16 @@ def _template_values(scene: dict, polymesh_dir: Path) -> dict:
 #: a flow-only scene the frozen shape is the result: on capillary-1's straight part, frozen from
 #: 2e-5, L/D stays within 0.02 % of the full computation's (docs/validation/solver-cost.md)
 FREEZE_RIGID_TOLERANCE = {"species": 0.02, "flow": 2e-5}
+
+
+def _mesh_motion(scene: dict) -> str:
+    """membraneProperties' meshMotion entry: the standard ALE's far field, if the scene has one."""
+    far = layout.far_field(scene)
+    if far is None:
+        return ""
+    return ("// the standard ALE's far field (mesh.far_field_margin_um): outside [xa, xb] [m] the\n"
+            "// structured columns take the lab frame's axial stretch\n"
+            f"meshMotion {{ farField ({far[0]:.15g} {far[1]:.15g}); }}")
 
 
 def _remesh_settled_above(scene: dict) -> float:
@@ -320,6 +331,7 @@ def make_case(scene: dict, case_dir: Path | str, *, force: bool = False, progres
         membrane_layers=mesh_cfg["membrane_layers"],
         gap_cells=mesh_cfg["gap_cells"],
         periodic=layout.is_periodic(scene),
+        far_field=layout.far_field(scene),
     )
     t_mesh = time.time()
     polymesh_dir = case_dir / "constant" / "polyMesh"

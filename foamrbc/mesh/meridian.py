@@ -144,6 +144,7 @@ def mesh_meridian(
     gap_cells: int = 3,
     membrane_cells_along: int | None = None,
     periodic: bool = False,
+    far_field: tuple[float, float, float] | None = None,
     verbose: bool = False,
 ) -> MeridianMesh:
     """Mesh the meridian half-plane of ``profile`` on [x_min, x_max] around ``cells``.
@@ -158,6 +159,12 @@ def mesh_meridian(
     ``periodic``: the outlet's nodes are the inlet's translated by
     x_max - x_min (gmsh's periodic meshing), so the two ends can be one cyclic
     pair; the wall must then have the same radius at both ends.
+
+    ``far_field = (x_a, x_b, axial)``: gmsh meshes only [x_a, x_b] around the
+    cells; [x_min, x_a] and [x_b, x_max] are structured columns ``axial`` wide
+    with rows at fractions of R(x), joined to it node for node. Rectangles
+    keep their right angles when the standard ALE stretches them along the
+    axis, as unstructured quads do not.
     """
     started = time.perf_counter()
     x_min, x_max = float(x_min), float(x_max)
@@ -185,10 +192,14 @@ def mesh_meridian(
             contours.append(c)
             spacings.append(spacing)
         gaps = check_cells_fit(profile, contours, x_min, x_max)
-        mesh = _mesh_with_cells(
-            profile, contours, spacings, gaps, x_min, x_max, size, membrane_layers, gap_cells, verbose,
-            periodic,
-        )
+        if far_field is None:
+            mesh = _mesh_with_cells(
+                profile, contours, spacings, gaps, x_min, x_max, size, membrane_layers, gap_cells, verbose,
+                periodic,
+            )
+        else:
+            mesh = _mesh_with_far_field(profile, contours, spacings, gaps, x_min, x_max, size, membrane_layers,
+                                        gap_cells, verbose, periodic, far_field)
         mesh.info["narrowest_gap"] = {f"cell_{k}": g for k, g in enumerate(gaps)}
     mesh.info["seconds"] = time.perf_counter() - started
     mesh.info["size"] = size
@@ -300,10 +311,10 @@ def points_in_polygon(points: np.ndarray, polygon: np.ndarray) -> np.ndarray:
 # -- empty capillary ----------------------------------------------------------
 
 
-def _structured_tube(profile: RadiusProfile, x_min, x_max, size) -> MeridianMesh:
+def _structured_tube(profile: RadiusProfile, x_min, x_max, size, rows: int | None = None) -> MeridianMesh:
     """A mapped quad mesh: uniform columns in x, uniform rows in r from 0 to R(x)."""
     nx = max(1, math.ceil((x_max - x_min) / size))
-    nr = max(2, math.ceil(profile.max_radius(x_min, x_max) / size))
+    nr = rows or _rows(profile, x_min, x_max, size)
     xs = np.linspace(x_min, x_max, nx + 1)
     xs[0], xs[-1] = x_min, x_max
     radius = profile.radius(xs)
@@ -330,6 +341,73 @@ def _structured_tube(profile: RadiusProfile, x_min, x_max, size) -> MeridianMesh
         boundary=boundary,
         info={"structured": (nx, nr)},
     )
+
+
+def _rows(profile: RadiusProfile, x_min, x_max, size) -> int:
+    return max(2, math.ceil(profile.max_radius(x_min, x_max) / size))
+
+
+def _mesh_with_far_field(profile, contours, spacings, gaps, x_min, x_max, size, layers, gap_cells, verbose,
+                         periodic, far_field):
+    """gmsh's mesh of [x_a, x_b] joined to structured columns on [x_min, x_a] and [x_b, x_max]."""
+    x_a, x_b, axial = (float(v) for v in far_field)
+    if periodic:
+        raise ValueError("far_field: a periodic mesh has no far field (its window is a period)")
+    lo = min(c.x_extent[0] for c in contours)
+    hi = max(c.x_extent[1] for c in contours)
+    if not (x_min <= x_a < lo and hi < x_b <= x_max) or not axial > 0:
+        raise ValueError(
+            f"far_field: the near region [{x_a * 1e6:.3f}, {x_b * 1e6:.3f}] µm must hold the cells "
+            f"([{lo * 1e6:.3f}, {hi * 1e6:.3f}] µm) within [{x_min * 1e6:.3f}, {x_max * 1e6:.3f}] µm, and the "
+            f"columns' width ({axial!r} m) be > 0")
+    rows = _rows(profile, x_min, x_max, size)
+    near = _mesh_with_cells(profile, contours, spacings, gaps, x_a, x_b, size, layers, gap_cells, verbose,
+                            end_rows=rows)
+    parts = [near]
+    if x_a > x_min:
+        parts.append(_structured_tube(profile, x_min, x_a, axial, rows))
+    if x_b < x_max:
+        parts.append(_structured_tube(profile, x_b, x_max, axial, rows))
+    return _join(parts, [x_a, x_b], x_min, x_max, profile, size)
+
+
+def _join(parts: list[MeridianMesh], interfaces, x_min, x_max, profile, size) -> MeridianMesh:
+    """One mesh from meshes that meet on vertical lines x = const, where their nodes coincide.
+
+    The first part's nodes are kept on each interface; a later part's nodes there are matched
+    to them in order of r (the counts must agree) and dropped."""
+    points = parts[0].points.copy()
+    faces = list(parts[0].faces)
+    zone = list(parts[0].zone)
+    for part in parts[1:]:
+        index = np.arange(len(part.points)) + len(points)
+        keep = np.ones(len(part.points), dtype=bool)
+        for x in interfaces:
+            theirs = np.flatnonzero(np.abs(part.points[:, 0] - x) <= 1e-9 * size)
+            if theirs.size == 0:
+                continue
+            ours = np.flatnonzero(np.abs(points[:, 0] - x) <= 1e-9 * size)
+            if ours.size != theirs.size:
+                raise RuntimeError(f"far field: {ours.size} nodes on x = {x * 1e6:.3f} µm on one side, "
+                                   f"{theirs.size} on the other")
+            ours = ours[np.argsort(points[ours, 1])]
+            theirs = theirs[np.argsort(part.points[theirs, 1])]
+            offset = np.abs(points[ours] - part.points[theirs]).max()
+            if offset > 1e-6 * size:
+                raise RuntimeError(f"far field: the nodes on x = {x * 1e6:.3f} µm are {offset:.3g} m apart")
+            index[theirs] = ours
+            keep[theirs] = False
+        renumber = np.cumsum(keep) - 1 + len(points)
+        index[keep] = renumber[keep]
+        points = np.vstack([points, part.points[keep]])
+        faces += [index[f] for f in part.faces]
+        zone += list(part.zone)
+    faces = _counter_clockwise(points, faces)
+    mesh = MeridianMesh(points=points, faces=faces, zone=zone,
+                        boundary=_classify_boundary(points, faces, x_min, x_max))
+    _check_wall(mesh, profile, size)
+    mesh.info["far_field"] = [float(v) for v in interfaces]
+    return mesh
 
 
 # -- gmsh ---------------------------------------------------------------------
@@ -378,10 +456,15 @@ def _gmsh_model(verbose: bool, options: dict):
 
 
 def _mesh_with_cells(profile, contours, spacings, gaps, x_min, x_max, size, layers, gap_cells, verbose,
-                     periodic=False):
+                     periodic=False, end_rows: int | None = None):
+    """``end_rows``: the inlet and outlet lines get that many uniform rows (a far field's columns
+    join there)."""
     with _gmsh_model(verbose, _GMSH_OPTIONS) as gmsh:
         geo = gmsh.model.geo
         built = _build_geometry(geo, profile, contours, x_min, x_max, size)
+        if end_rows:
+            for line in (built.inlet, built.outlet):
+                geo.mesh.setTransfiniteCurve(line, end_rows + 1)
         geo.synchronize()
         _set_sizes(gmsh, built, contours, spacings, gaps, size, gap_cells)
         if periodic:

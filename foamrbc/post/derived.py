@@ -49,6 +49,7 @@ class Derived:
     excess_resistance_Pa_s_m3: np.ndarray  # (N,) apparent − Poiseuille
     relative_excess_resistance: np.ndarray  # (N,) apparent / Poiseuille − 1
     max_non_orthogonality_deg: np.ndarray  # (N,)
+    mean_non_orthogonality_deg: np.ndarray | None  # (N,); None in runs recorded before the column
     max_skewness: np.ndarray  # (N,)
     volume_drift: np.ndarray  # (N, K) V/V(first step) − 1
     area_drift: np.ndarray  # (N, K) A/A(first step) − 1
@@ -153,6 +154,7 @@ def derive(results: Results) -> Derived:
         excess_resistance_Pa_s_m3=apparent - poiseuille,
         relative_excess_resistance=apparent / poiseuille - 1.0,
         max_non_orthogonality_deg=steps["max_non_orthogonality_deg"],
+        mean_non_orthogonality_deg=steps.get("mean_non_orthogonality_deg"),
         max_skewness=steps["max_skewness"],
         volume_drift=_drift(cells["volume_m3"]),
         area_drift=_drift(cells["area_m2"]),

@@ -112,6 +112,20 @@ def figure_position_vs_time(cases: list[CaseSeries]) -> Figure:
     return _finish(fig, [ax], "Cell position against time")
 
 
+def figure_aspect_ratio_vs_time(cases: list[CaseSeries]) -> Figure:
+    fig, (ax,) = _new_figure()
+    for i, c in enumerate(cases):
+        d = c.derived
+        for k in range(c.results.n_cells):
+            (line,) = ax.plot(d.time_s * TO_MS, d.aspect_ratio[:, k], _style(k), color=_colour(i),
+                              label=_cell_label(c, k), **_marker(len(d.time_s)))
+            line.set_gid(f"{c.label}|aspect_ratio|cell{k}")
+    ax.set_xlabel("time [ms]")
+    ax.set_ylabel("aspect ratio L/D [-]")
+    _readable_span(ax)
+    return _finish(fig, [ax], "Aspect ratio L/D against time")
+
+
 def figure_velocity_vs_position(cases: list[CaseSeries]) -> Figure:
     fig, (ax,) = _new_figure()
     for i, c in enumerate(cases):
@@ -197,8 +211,13 @@ def figure_mesh_quality_vs_position(cases: list[CaseSeries]) -> Figure:
     for i, c in enumerate(cases):
         d = c.derived
         x = d.reference_position_m * TO_UM
-        (line,) = ortho.plot(x, d.max_non_orthogonality_deg, color=_colour(i), label=c.label, **_marker(len(x)))
+        (line,) = ortho.plot(x, d.max_non_orthogonality_deg, color=_colour(i), label=f"{c.label}: worst face",
+                             **_marker(len(x)))
         line.set_gid(f"{c.label}|max_non_orthogonality_deg|")
+        if d.mean_non_orthogonality_deg is not None:
+            (line,) = ortho.plot(x, d.mean_non_orthogonality_deg, "--", color=_colour(i), label=f"{c.label}: mean",
+                                 **_marker(len(x)))
+            line.set_gid(f"{c.label}|mean_non_orthogonality_deg|")
         (line,) = skew.plot(x, d.max_skewness, color=_colour(i), **_marker(len(x)))
         line.set_gid(f"{c.label}|max_skewness|")
         quality = c.results.scene.get("quality", {})
@@ -209,7 +228,7 @@ def figure_mesh_quality_vs_position(cases: list[CaseSeries]) -> Figure:
         ortho.axhline(limits["ortho"], color="k", ls=":", lw=0.8, label="remesh threshold")
     if limits.get("skew") is not None:
         skew.axhline(limits["skew"], color="k", ls=":", lw=0.8)
-    ortho.set_ylabel("max non-orthogonality [°]")
+    ortho.set_ylabel("non-orthogonality [°]")
     skew.set_ylabel("max skewness [-]")
     skew.set_xlabel(_position_label(cases))
     return _finish(fig, [ortho, skew], "Mesh quality against position")
@@ -339,6 +358,8 @@ class FigureSpec:
 
 FIGURES = [
     FigureSpec("position_vs_time", "Axial centroid of each cell against time.", figure_position_vs_time),
+    FigureSpec("aspect_ratio_vs_time", "Aspect ratio L/D of each cell against time (with the position against "
+               "time, the seed's comparison of its two methods).", figure_aspect_ratio_vs_time),
     FigureSpec("velocity_vs_position", "Cell velocity (volume mean of membrane and cytosol) and the mean plasma "
                "velocity Q/(πR²) of the section at the cell, against position.", figure_velocity_vs_position),
     FigureSpec("aspect_ratio_vs_position", "Aspect ratio L/D against position; the local capillary diameter "
@@ -346,8 +367,9 @@ FIGURES = [
     FigureSpec("resistance_vs_position", "Apparent resistance Δp/Q of the meshed window and the plasma-only "
                "Poiseuille resistance ∫8μ/(πR⁴)dx of the same window; below, the excess in %.",
                figure_resistance_vs_position),
-    FigureSpec("mesh_quality_vs_position", "Worst face non-orthogonality and skewness after each step, with the "
-               "remeshing thresholds of the scene.", figure_mesh_quality_vs_position),
+    FigureSpec("mesh_quality_vs_position", "Worst face non-orthogonality (and, dashed, the mean over the faces) and "
+               "the worst skewness after each step, with the remeshing thresholds of the scene.",
+               figure_mesh_quality_vs_position),
     FigureSpec("volume_area_drift", "Drift of cell volume and outer membrane area from the first recorded step "
                "(the cytosol and the membrane are incompressible: ideally zero).", figure_volume_area_drift),
     FigureSpec("solver_steps", "Outer iterations and time step of each step.", figure_solver_steps),

@@ -49,6 +49,8 @@ DESCRIPTIONS = {
     "resistance_Pa_s_m3": "apparent resistance (p_inlet - p_outlet)/Q of the meshed window, as rbcFoam computed it",
     "max_non_orthogonality_deg": "largest face non-orthogonality over internal faces, after the mesh moved",
     "max_skewness": "largest face skewness, after the mesh moved",
+    "mean_non_orthogonality_deg": "mean face non-orthogonality over internal faces (acos of the mean cosine, as "
+                                  "checkMesh reports it), after the mesh moved",
     "outer_iterations": "outer (elastic stress / Stokes) iterations of the step",
     "velocity_change": "last outer iteration's max|du| / (max|u| + velocityScale)",
     "pressure_residual": "normalised initial residual of the pressure equation at the start of the last outer iteration",

@@ -138,6 +138,14 @@ SCHEMA: dict[str, dict[str, Key]] = {
                                         None, optional=True),
         "downstream_margin_um": _positive("camera window downstream of the cells [um]; default: 2 cell "
                                           "diameters", None, optional=True),
+        "far_field_margin_um": _positive(
+            "standard ALE (frame ale) only: beyond this distance behind and ahead of the cells the plasma "
+            "is a structured block of columns that takes the lab frame's axial stretch and compression, "
+            "while the unstructured region around the cells moves with them; null: one unstructured mesh "
+            "(docs/decisions/mesh-motion.md)", None, optional=True),
+        "far_field_axial_size_um": _positive(
+            "standard ALE far field: initial axial width of its columns [um]; default: mesh.size_um",
+            None, optional=True),
         "wedge_angle_deg": Key(5.0, (int, float), "wedge angle of the axisymmetric mesh [deg]",
                                check=lambda v: 0 < v <= 10, allowed="0 < angle <= 10"),
     },
@@ -267,6 +275,10 @@ def resolve(raw: dict, base_dir: Path | None = None) -> dict:
         raise SceneError("physics.freeze_steady_flow", True,
                          "false unless physics.flow is true and physics.frame is camera or periodic "
                          "(a frozen step translates the converged flow with the travelling window)")
+    if scene["mesh"]["far_field_margin_um"] is not None and physics["frame"] != "ale":
+        raise SceneError("mesh.far_field_margin_um", scene["mesh"]["far_field_margin_um"],
+                         f"null unless physics.frame is ale (here {physics['frame']!r}): the far field takes "
+                         "the lab frame's stretch, which a camera or periodic window does not have")
     if scene["physics"]["flow"] or scene["physics"]["species"]:
         from .layout import check_geometry
 

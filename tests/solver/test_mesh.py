@@ -320,3 +320,55 @@ def test_layers_and_explicit_contours():
         assert len(crossed) >= 5
     given = mesh_meridian(tube, [membrane_contours(shape, 0.0, 90)], *SEED_WINDOW)
     assert given.face_counts()["membrane_0"] == 90 * 3
+
+
+# -- the standard ALE's far field ------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def far_field_case(tmp_path_factory):
+    # A seed cell ahead of a narrowing: the near region [6, 26] um is gmsh's, the columns
+    # behind it and ahead of it (through the narrowing) are structured
+    profile = BottleneckProfile(4.5 * UM, 3.0 * UM, 50 * UM, 30 * UM, 10 * UM)
+    mesh = mesh_meridian(profile, [(rbc_shape("seed"), 16 * UM)], 0.0, 100 * UM, size=0.5 * UM,
+                         far_field=(6 * UM, 26 * UM, 1.0 * UM))
+    case = tmp_path_factory.mktemp("far_field")
+    polymesh, summary = write_case(case, mesh)
+    return dict(profile=profile, mesh=mesh, case=case, polymesh=polymesh)
+
+
+def test_far_field_columns_are_joined_node_for_node(far_field_case):
+    mesh, profile = far_field_case["mesh"], far_field_case["profile"]
+    # conforming: the only boundary edges are the capillary's (none on x = 6 or 26 um)
+    for name, edges in mesh.boundary.items():
+        pts = mesh.points[edges]
+        inside = (pts[..., 0] > 0.0) & (pts[..., 0] < 100 * UM) & (pts[..., 1] > 0.0)
+        if name in ("inlet", "outlet"):
+            assert not inside.all(axis=1).any()
+        if name == "wall":
+            np.testing.assert_allclose(pts[..., 1], profile.radius(pts[..., 0]), rtol=1e-9)
+    # the meridian area is the integral of R(x): no gap or overlap at the joins
+    # (the polygonal wall's chords under-count by ~h^2 R'' per unit length: 1e-6 here)
+    x = np.linspace(0.0, 100 * UM, 200001)
+    exact = np.trapezoid(profile.radius(x), x)
+    assert mesh.face_areas().sum() == pytest.approx(exact, rel=1e-5)
+    # the far field is rectangles' columns: every face there has two vertical sides
+    centroids = mesh.face_centroids()
+    far = (centroids[:, 0] < 6 * UM) | (centroids[:, 0] > 26 * UM)
+    assert far.sum() == 9 * (6 + 74)  # 9 rows (4.5 um / 0.5 um) of 1 um columns
+    for i in np.flatnonzero(far):
+        xs = np.sort(mesh.points[mesh.faces[i], 0])
+        assert len(xs) == 4 and xs[1] - xs[0] < 1e-12 * UM and xs[3] - xs[2] < 1e-12 * UM
+
+
+@pytest.mark.openfoam
+@needs_checkmesh
+def test_checkmesh_far_field(far_field_case):
+    assert_mesh_ok(check_mesh(far_field_case["case"]))
+
+
+def test_far_field_must_hold_the_cells():
+    profile = ConstantProfile(4.5 * UM)
+    with pytest.raises(ValueError, match="near region"):
+        mesh_meridian(profile, [(rbc_shape("seed"), 16 * UM)], 0.0, 60 * UM, size=0.5 * UM,
+                      far_field=(15 * UM, 26 * UM, 1.0 * UM))

@@ -204,7 +204,7 @@ def test_report_of_synthetic_steps_builds(case):
     index = write_report([case])
     assert index == case / "report" / "index.html"
     sources = assert_report_images_ok(index)
-    assert {f"figures/{name}.png" for name in ("position_vs_time", "velocity_vs_position",
+    assert {f"figures/{name}.png" for name in ("position_vs_time", "aspect_ratio_vs_time", "velocity_vs_position",
                                                "aspect_ratio_vs_position", "resistance_vs_position",
                                                "mesh_quality_vs_position", "volume_area_drift")} <= set(sources)
     assert any(s.startswith("renders/smoke/cells_3d_") for s in sources)
@@ -256,6 +256,17 @@ def test_smoke_report_builds_headless(smoke_run):
     assert res.n_steps == 20 and res.run_status["state"] == "finished"
     assert [p.source for p in res.profiles] == ["0", "1e-05", "2e-05", "3e-05", "4e-05"]
     assert_velocity_figure_shows_the_stored_numbers(smoke_run)
+    assert_mesh_quality_figure_shows_the_mean(smoke_run)
+
+
+def assert_mesh_quality_figure_shows_the_mean(case: Path) -> None:
+    """rbcFoam's mean non-orthogonality (acos of the mean cosine) lies between the best face's 0 deg and
+    the worst's, and the figure draws exactly the stored values."""
+    res = load(case)
+    mean = res.steps["mean_non_orthogonality_deg"]
+    assert np.all((mean > 0) & (mean < res.steps["max_non_orthogonality_deg"]))
+    fig = plots.figure_mesh_quality_vs_position([plots.CaseSeries("smoke", res, derive(res))])
+    np.testing.assert_array_equal(lines_by_gid(fig)["smoke|mean_non_orthogonality_deg|"].get_ydata(), mean)
 
 
 # -- oxygen: a species run ---------------------------------------------------------------------------

@@ -56,6 +56,8 @@ def make_case_error(tmp_path, capsys, text: str) -> str:
         ("quality:\n  remesh_settled_above_deg: -5\n", "quality.remesh_settled_above_deg", "-5", "0 <= value < 90"),
         ("physics:\n  frame: ale\n  freeze_steady_flow: true\n", "physics.freeze_steady_flow", "True",
          "physics.frame is camera"),
+        ("mesh:\n  far_field_margin_um: 9\n", "mesh.far_field_margin_um", "9", "physics.frame is ale"),
+        ("physics:\n  frame: ale\nmesh:\n  far_field_margin_um: -1\n", "mesh.far_field_margin_um", "-1", "> 0"),
     ],
 )
 def test_bad_scene_names_key_value_and_range(tmp_path, capsys, text, key, value, allowed):
@@ -169,3 +171,19 @@ def test_a_cell_too_small_for_its_membrane_is_a_scene_error():
     with pytest.raises(SceneError, match=r"cells\.radius_um.*too thick"):
         resolve({"cells": {"radius_um": 0.8, "mean_position_um": 0.0},
                  "capillary": {"start_um": -50, "end_um": 50}})
+
+
+def test_the_far_field_surrounds_the_cells_as_they_start():
+    from foamrbc.scene import layout, resolve
+
+    scene = resolve({"physics": {"frame": "ale"}, "capillary": {"start_um": 0, "end_um": 300},
+                     "cells": {"count": 2, "mean_position_um": 40, "spacing_um": 10},
+                     "mesh": {"far_field_margin_um": 9, "far_field_axial_size_um": 2}})
+    x_a, x_b, axial = layout.far_field(scene)
+    half = layout.start_size(scene)[1] / 2
+    assert x_a == pytest.approx(35e-6 - half - 9e-6, rel=1e-12, abs=0)
+    assert x_b == pytest.approx(45e-6 + half + 9e-6, rel=1e-12, abs=0)
+    assert axial == 2e-6
+    # clipped to the capillary: no block behind a cell that starts near the inlet
+    scene["cells"]["mean_position_um"] = 10
+    assert layout.far_field(scene)[0] == 0.0

@@ -31,6 +31,22 @@ scalar maxNonOrthogonality
 }
 
 
+//- Mean non-orthogonality [deg] over the internal faces: acos of the mean
+//  cosine, as checkMesh reports it (the seed's "mean mesh quality" against
+//  the cell's position)
+scalar meanNonOrthogonality(const polyMesh& mesh)
+{
+    const scalarField cosOrtho
+    (
+        polyMeshTools::faceOrthogonality(mesh, mesh.faceAreas(), mesh.cellCentres())
+    );
+    const label n = mesh.nInternalFaces();
+    const scalar sumCos = returnReduce(sum(SubField<scalar>(cosOrtho, n)), sumOp<scalar>());
+    const label nFaces = returnReduce(n, sumOp<label>());
+    return radToDeg(::acos(min(1.0, max(-1.0, sumCos/max(nFaces, 1)))));
+}
+
+
 //- The same with the mesh's points at x (the reference mesh's quality)
 scalar maxNonOrthogonality(const polyMesh& mesh, const pointField& x)
 {
@@ -261,6 +277,7 @@ Foam::rbcSolver::rbcSolver(fvMesh& mesh)
     outer_(0),
     diverged_(false),
     maxNonOrthStep_(0),
+    meanNonOrthStep_(0),
     maxSkewStep_(0),
     elasticViscosityFactor_(controls_.elasticViscosityFactor0),
     stepsSinceFactorChange_(0),
@@ -791,6 +808,7 @@ void Foam::rbcSolver::moveMesh()
         )
     );
     maxNonOrthStep_ = maxNonOrthogonality(mesh_, mesh_.faceAreas(), mesh_.cellCentres());
+    meanNonOrthStep_ = meanNonOrthogonality(mesh_);
     maxSkewStep_ = gMax(skew);
 }
 
@@ -909,6 +927,7 @@ void Foam::rbcSolver::record()
     info_.deltaT = dt;
     info_.outerIterations = outer_;
     info_.maxNonOrthogonality = maxNonOrthStep_;
+    info_.meanNonOrthogonality = meanNonOrthStep_;
     info_.maxSkewness = maxSkewStep_;
     info_.flowRate =
         outletPatch_ >= 0 ? measures_.revolution()*gSum(phi_.boundaryField()[outletPatch_]) : 0;

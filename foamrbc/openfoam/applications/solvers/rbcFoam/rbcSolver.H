@@ -122,6 +122,7 @@ class rbcSolver
 
         //- Mesh quality after moveMesh
         scalar maxNonOrthStep_;
+        scalar meanNonOrthStep_;
         scalar maxSkewStep_;
 
 

@@ -70,7 +70,8 @@ void Foam::redCellMeasures::open()
         << "time_s,dt_s,p_inlet_Pa,p_outlet_Pa,flow_rate_m3_s,resistance_Pa_s_m3,"
         << "max_non_orthogonality_deg,max_skewness,outer_iterations,"
         << "velocity_change,pressure_residual,momentum_residual,wall_time_s,"
-        << "membrane_cell_volume_error,membrane_hourglass_m,membrane_flux_mismatch,elastic_viscosity_factor";
+        << "membrane_cell_volume_error,membrane_hourglass_m,membrane_flux_mismatch,elastic_viscosity_factor,"
+        << "mean_non_orthogonality_deg";
     if (camera_)
     {
         header << ",camera_position_m,camera_velocity_m_s,camera_shift_m,window_length_m,"
@@ -190,7 +191,8 @@ void Foam::redCellMeasures::write
         << info.pressureResidual << ',' << info.momentumResidual << ',' << info.wallTime
         << ',' << info.membraneVolumeError << ',' << info.membraneHourglass
         << ',' << info.membraneFluxMismatch
-        << ',' << info.elasticViscosityFactor;
+        << ',' << info.elasticViscosityFactor
+        << ',' << info.meanNonOrthogonality;
     if (camera_)
     {
         os  << ',' << info.cameraPosition << ',' << info.cameraVelocity << ',' << info.cameraShift

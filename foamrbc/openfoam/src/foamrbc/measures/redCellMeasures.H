@@ -30,6 +30,7 @@ struct stepInfo
     scalar pressureResidual = 0;
     scalar momentumResidual = 0;
     scalar maxNonOrthogonality = 0;
+    scalar meanNonOrthogonality = 0;
     scalar maxSkewness = 0;
     scalar flowRate = 0;
     scalar wallTime = 0;

@@ -5,7 +5,12 @@ Class
 Description
     The seed's standard ALE (frame ale, the default): the lab frame. The
     mesh is the initial mesh plus the smoothed displacement (fluidMeshMotion)
-    without a translation; wall points slide along the initial wall.
+    without a translation; wall points slide along the initial wall, and the
+    wall's radial displacement is the change of radius along that slide, so
+    the fluid next to a wall point that slides into a narrowing moves in
+    with it (with a zero radial displacement there, slip, the first layer
+    of cells was left outside the narrowed wall and folded at the
+    bottleneck's throat, docs/decisions/mesh-motion.md).
 \*---------------------------------------------------------------------------*/
 
 #ifndef foamrbc_aleMeshMotion_H
@@ -32,6 +37,11 @@ protected:
         return initialWallRadius(x);
     }
 
+    //- Wall faces: the normal part of R0(x0 + dx) - R0(x0) along the radial
+    //  direction, dx the face's present axial displacement (the last
+    //  iterate's); the tangential part is free
+    virtual void setWallDisplacement(scalar s);
+
 public:
 
     TypeName("ale");
@@ -39,7 +49,7 @@ public:
     //- Construct; the lab frame reads nothing from cameraProperties
     aleMeshMotion(fvMesh& mesh, const membraneSolid& solid, const dictionary&)
     :
-        fluidMeshMotion(mesh, solid, "cellDisplacement", "slip")
+        fluidMeshMotion(mesh, solid, "cellDisplacement", "fixedNormalSlip")
     {}
 };
 

@@ -51,10 +51,6 @@ Foam::cameraMeshMotion::cameraMeshMotion
             << "membraneProperties: meshMotion.fixedPatches pins points in the lab frame;"
             << " the camera frame moves every point (use frame ale)" << exit(FatalIOError);
     }
-    forAll(mesh.boundary(), patchi)
-    {
-        if (isA<wallFvPatch>(mesh.boundary()[patchi])) wallPatches_.append(patchi);
-    }
     Info<< "cameraMeshMotion: reference camera position " << referencePosition_
         << " m, window shift " << windowShift(mesh.points()) << " m, profile "
         << profileX_.first() << " .. " << profileX_.last() << " m ("

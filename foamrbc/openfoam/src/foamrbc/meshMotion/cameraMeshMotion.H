@@ -82,9 +82,6 @@ class cameraMeshMotion
     //- Camera position of the reference mesh
     scalar referencePosition_;
 
-    //- Wall patches (fixed-value bearing) and end patches (slip)
-    labelList wallPatches_;
-
 protected:
 
     //- s: the membrane's mean axial displacement from the reference mesh

@@ -65,6 +65,7 @@ Foam::fluidMeshMotion::fluidMeshMotion
     onCyclic_(mesh.nPoints()),
     fixedPatches_(readFixedPatches(mesh, solid.dict())),
     onFixed_(mesh.nPoints()),
+    farField_(readFarField(solid.dict())),
     displacement_
     (
         IOobject
@@ -124,6 +125,7 @@ Foam::fluidMeshMotion::fluidMeshMotion
         const polyPatch& pp = mesh.boundaryMesh()[patchi];
         if (isA<wedgeFvPatch>(mesh.boundary()[patchi])) continue;
         const bool wall = isA<wallFvPatch>(mesh.boundary()[patchi]);
+        if (wall) wallPatches_.append(patchi);
         for (const label pointi : pp.meshPoints())
         {
             if (wall)
@@ -183,6 +185,27 @@ Foam::labelList Foam::fluidMeshMotion::readFixedPatches
     }
     Info<< "fluidMeshMotion: points of " << names << " stay fixed" << endl;
     return ids;
+}
+
+
+Foam::scalarList Foam::fluidMeshMotion::readFarField(const dictionary& dict)
+{
+    const dictionary* motionDict = dict.findDict("meshMotion");
+    scalarList bounds;
+    if (!motionDict || !motionDict->readIfPresent("farField", bounds))
+    {
+        return scalarList();
+    }
+    if (bounds.size() != 2 || !(bounds[0] < bounds[1]))
+    {
+        FatalIOErrorInFunction(*motionDict)
+            << "membraneProperties: meshMotion.farField " << bounds
+            << ": give (xa xb) with xa < xb [m], the reference-mesh interval"
+            << " around the cells outside which the mesh takes the stretch"
+            << exit(FatalIOError);
+    }
+    Info<< "fluidMeshMotion: far field outside x = " << bounds << " m" << endl;
+    return bounds;
 }
 
 
@@ -291,7 +314,10 @@ Foam::tmp<Foam::volScalarField> Foam::fluidMeshMotion::referenceDiffusivity() co
         c0 /= cellPoints[celli].size();
         scalar d2 = GREAT;
         for (const point& p : membranePts) d2 = min(d2, magSqr(c0 - p));
-        diffusivity[celli] = 1.0/(min(d2, dCap2) + sqr(h));
+        const bool far =
+            farField_.size() && (c0.x() < farField_[0] || c0.x() > farField_[1]);
+        diffusivity[celli] =
+            far ? farFieldSoftening/(dCap2 + sqr(h)) : 1.0/(min(d2, dCap2) + sqr(h));
     }
     diffusivity.correctBoundaryConditions();
     return tdiffusivity;
@@ -337,7 +363,6 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
     vectorField heldValues;
     heldMembraneCells(membranePositions, vector(s, 0, 0), heldCells, heldValues);
 
-    setWallDisplacement(s);
 
     // The Laplacian's non-orthogonal correction is explicit: solved once, it
     // takes the previous step's displacement, a lag that feeds back from step
@@ -355,6 +380,7 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
     for (; corrector < maxMotionCorrectors && change > motionTolerance*h; ++corrector)
     {
         const vectorField previous(displacement_.primitiveField());
+        setWallDisplacement(s);
         fvVectorMatrix dEqn(fvm::laplacian(diffusivity_, displacement_));
         dEqn.setValues(heldCells, heldValues);
         dEqn.solve(solverControls);

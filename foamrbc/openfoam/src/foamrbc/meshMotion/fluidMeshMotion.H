@@ -36,6 +36,12 @@ Description
     shell of the inflation test. Membrane points on such a patch still follow
     the material. Without the entry nothing is pinned. A mesh without wall
     faces is fine (there is no wall to slide along).
+        meshMotion { farField (xa xb); }
+    the standard ALE's far field: cells whose reference centre lies outside
+    [xa, xb] (a structured block of columns behind and ahead of the cells,
+    mesh.far_field_margin_um) get a diffusivity farFieldSoftening times the
+    uniform one, so they take the axial stretch and compression of the lab
+    frame and the unstructured region around the cells moves with them.
 \*---------------------------------------------------------------------------*/
 
 #ifndef foamrbc_fluidMeshMotion_H
@@ -77,6 +83,19 @@ protected:
     //- The initial wall as r(x), from the initial wall points (sorted by x)
     scalarField wallX_, wallR_;
 
+    //- Wall patches
+    labelList wallPatches_;
+
+    //- Reference-mesh x interval outside which the smoothing is soft
+    //  (meshMotion.farField; empty: none)
+    scalarList farField_;
+
+    //- Diffusivity of the far field relative to the uniform one beyond the
+    //  capillary's largest radius: with the near region's strain at most
+    //  this fraction of the far field's, its unstructured cells keep their
+    //  shape while the columns ahead of and behind the cells stretch ×30
+    static constexpr scalar farFieldSoftening = 1e-3;
+
     //- The smoothed displacement from the initial mesh, without the
     //  translation (cell values)
     volVectorField displacement_;
@@ -99,9 +118,13 @@ protected:
     //- Patch indices named by meshMotion.fixedPatches (empty without it)
     static labelList readFixedPatches(const fvMesh& mesh, const dictionary& dict);
 
+    //- meshMotion.farField (xa xb), checked (empty without it)
+    static scalarList readFarField(const dictionary& dict);
+
     //- Smoothing diffusivity 1/(min(d0, R_max)^2 + h^2), d0 the distance of
     //  a cell's centre to the nearest membrane point on the reference mesh,
-    //  R_max the capillary's largest radius, h the smallest cell's size
+    //  R_max the capillary's largest radius, h the smallest cell's size;
+    //  farFieldSoftening/(R_max^2 + h^2) in the far field
     tmp<volScalarField> referenceDiffusivity() const;
 
     //- The membrane cells and the displacement they are held at: the mean
@@ -124,7 +147,9 @@ protected:
         //- Radius the wall points slide along, at x
         virtual scalar wallRadius(scalar x) const = 0;
 
-        //- Set the displacement's values on the wall for translation s
+        //- Set the displacement's values on the wall for translation s;
+        //  called before each corrector of the smoothing (a frame whose
+        //  wall values depend on the displacement takes its last iterate)
         virtual void setWallDisplacement(scalar s)
         {}
 
