@@ -8,7 +8,9 @@ Reads two finished (or stopped) cases' ``steps.csv`` and prints
     and aspect ratio L/D, the camera's interpolated linearly in time onto the ALE's step times:
     relative to the distance travelled and to L/D, against the issue's 2 %;
   * mesh quality at matching positions: the camera's largest non-orthogonality over the ALE
-    run's span and the ALE's at its end.
+    run's span and the ALE's at its end; the mean non-orthogonality of both against position,
+    with the slope and R^2 of a straight line through it (the seed: the standard ALE's mean
+    quality falls linearly with the cell's position, the camera's depends only on the radius).
 The seed's "mesh qualities" figure is `foamrbc report CAMERA ALE` (mesh quality against position).
 
     .venv/bin/python benchmarks/camera_vs_ale.py CAMERA_CASE ALE_CASE
@@ -34,8 +36,17 @@ def series(case: Path) -> dict[str, np.ndarray]:
     rows = RbcCase(case).steps()
     if not rows:
         raise SystemExit(f"{case}: no step in steps.csv yet")
-    return {k: np.array([float(r[k]) for r in rows]) for k in
-            ("time_s", "centroid_x_m_0", "aspect_ratio_0", "max_non_orthogonality_deg", "max_skewness")}
+    keys = ["time_s", "centroid_x_m_0", "aspect_ratio_0", "max_non_orthogonality_deg", "max_skewness"]
+    if "mean_non_orthogonality_deg" in rows[0]:  # recorded since the column was added
+        keys.append("mean_non_orthogonality_deg")
+    return {k: np.array([float(r[k]) for r in rows]) for k in keys}
+
+
+def linear_fit(x: np.ndarray, y: np.ndarray) -> tuple[float, float]:
+    """Slope of the least-squares line y(x) and its coefficient of determination R^2."""
+    slope, intercept = np.polyfit(x, y, 1)
+    residual = y - (slope * x + intercept)
+    return float(slope), float(1 - residual.var() / y.var()) if y.var() > 0 else 1.0
 
 
 def status(case: Path) -> str:
@@ -91,6 +102,15 @@ def main() -> None:
     span = camera["time_s"] <= d["until_s"]
     print(f"  camera's max non-orthogonality over that time {camera['max_non_orthogonality_deg'][span].max():.1f} deg "
           f"(remeshed when above its limit)")
+    for name, run in (("camera", camera), ("ALE", ale)):
+        if "mean_non_orthogonality_deg" not in run:
+            print(f"  {name}: no mean non-orthogonality recorded (a run from before the column)")
+            continue
+        within = run["time_s"] <= d["until_s"]
+        x, mean = run["centroid_x_m_0"][within] / UM, run["mean_non_orthogonality_deg"][within]
+        slope, r2 = linear_fit(x, mean)
+        print(f"  {name}: mean non-orthogonality {mean[0]:.2f} -> {mean[-1]:.2f} deg (range {mean.min():.2f} .. "
+              f"{mean.max():.2f}); against position {100 * slope:.3f} deg per 100 um, R^2 {r2:.3f}")
 
 
 if __name__ == "__main__":

@@ -20,6 +20,12 @@ cells:
   mean_position_um: 30
 time:
   end_s: 4.0
+mesh:
+  # behind and ahead of the cell the plasma is structured columns that take the lab frame's
+  # stretch (x30 behind the cell by the throat) and compression; the 0.5 um mesh around the cell
+  # moves with it (docs/decisions/mesh-motion.md)
+  far_field_margin_um: 9.0
+  far_field_axial_size_um: 1.4
 quality:
   # the seed's standard ALE has no remeshing: the run stops where its mesh fails (that is the result)
   remesh: false
