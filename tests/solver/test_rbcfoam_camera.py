@@ -364,3 +364,42 @@ def test_a_run_that_diverges_at_its_first_step_stops_with_the_reason(tmp_path, c
     assert "no step completed" in captured.out
     assert "rbcFoam stopped at t = 0 s" in captured.err and "deltaT = 0.05" in captured.err
     assert "Traceback" not in captured.err
+
+
+# -- the standard ALE's far field through a narrowing -----------------------------------------------
+
+
+def test_the_standard_ales_far_field_keeps_its_rows_at_fractions_of_the_radius(tmp_path):
+    # The smoke cell carried ~10 um towards a narrowing (3 -> 2.5 um, centred 25 um ahead of it) on
+    # the full-length mesh with a structured far field: the columns ahead of the cell compress and
+    # slide into the narrowing. Their rows must stay at the fractions of the local radius they were
+    # meshed at. With a normal-slip wall the sloped wall's tangent turned the lab frame's axial
+    # displacement into a radial one inside the wall (slope x ~10 um): bottleneck-ale's far field
+    # was squeezed to 0.59 of its radius where the wall was at 0.9, and folded at 229 um of travel.
+    build(progress=lambda *_: None)
+    scene = _scene("smoke", "ale", 0.008, 2e-4, 0.008,
+                   capillary={"profile": "bottleneck", "throat_radius_um": 2.5, "throat_start_um": 25,
+                              "throat_length_um": 30, "transition_um": 4},
+                   mesh={"far_field_margin_um": 3.0, "far_field_axial_size_um": 0.6},
+                   quality={"remesh": False})
+    case = tmp_path / "ale-far-field"
+    make_case(scene, case, progress=lambda *_: None)
+    assert cli(["run", str(case)]) == 0
+    rows = _rows(case)
+    assert len(rows) == 40, _status(case)
+    assert rows[-1]["centroid_x_m_0"] - rows[0]["centroid_x_m_0"] > 5 * UM
+
+    x_a, x_b, _ = layout.far_field(scene)
+    profile = layout.capillary_profile(scene)
+    mesh = read_polymesh(case / "constant" / "polyMesh")
+    moved = read_points(_times(case)[-1] / "polyMesh" / "points")
+    x0, r0 = mesh.points[:, 0], np.hypot(mesh.points[:, 1], mesh.points[:, 2])
+    x, r = moved[:, 0], np.hypot(moved[:, 1], moved[:, 2])
+    ahead = x0 > x_b + 1e-9
+    slid = ahead & (x - x0 > 1 * UM) & (np.abs(x - 25 * UM) < 2 * UM)  # moved into the narrowing
+    assert slid.sum() > 20
+    fraction0 = r0[slid] / profile.radius(x0[slid])
+    fraction = r[slid] / profile.radius(x[slid])
+    # the rows of a column stay where a linear radial scaling puts them, to 2 % of the radius
+    # (the Laplacian's own departure from it where R varies along the column)
+    np.testing.assert_allclose(fraction, fraction0, atol=0.02)

@@ -1,6 +1,6 @@
 #include "aleMeshMotion.H"
 #include "addToRunTimeSelectionTable.H"
-#include "fixedNormalSlipFvPatchFields.H"
+#include "directionMixedFvPatchFields.H"
 
 namespace Foam
 {
@@ -14,30 +14,26 @@ void Foam::aleMeshMotion::setWallDisplacement(scalar)
     const faceList& faces = mesh_.faces();
     for (const label patchi : wallPatches_)
     {
-        auto* wallField = isA<fixedNormalSlipFvPatchVectorField>
-        (
-            displacement_.boundaryField()[patchi]
-        )
-          ? &refCast<fixedNormalSlipFvPatchVectorField>(displacement_.boundaryFieldRef()[patchi])
-          : nullptr;
-        if (!wallField) continue;   // a pinned wall (meshMotion.fixedPatches)
+        if (!isA<directionMixedFvPatchVectorField>(displacement_.boundaryField()[patchi]))
+        {
+            continue;   // a pinned wall (meshMotion.fixedPatches)
+        }
+        auto& wall =
+            refCast<directionMixedFvPatchVectorField>(displacement_.boundaryFieldRef()[patchi]);
         const label start = mesh_.boundary()[patchi].patch().start();
-        const vectorField dInternal(wallField->patchInternalField());
-        vectorField values(wallField->size(), Zero);
-        forAll(values, facei)
+        const vectorField dInternal(wall.patchInternalField());
+        forAll(wall, facei)
         {
             const point c0(faces[start + facei].centre(points0_));
             const vector2D m0(meridian(c0));
-            if (m0.y() > VSMALL)
-            {
-                const vector dir(0, c0.y()/m0.y(), c0.z()/m0.y());
-                values[facei] =
-                (
-                    initialWallRadius(m0.x() + dInternal[facei].x())
-                  - initialWallRadius(m0.x())
-                )*dir;
-            }
+            const vector dir =
+                m0.y() > VSMALL ? vector(0, c0.y()/m0.y(), c0.z()/m0.y()) : vector(0, 1, 0);
+            const scalar dR =
+                initialWallRadius(m0.x() + dInternal[facei].x()) - initialWallRadius(m0.x());
+            wall.refValue()[facei] = dR*dir;
+            wall.refGrad()[facei] = Zero;
+            wall.valueFraction()[facei] = sqr(dir);
         }
-        wallField->fixedValue() = values;
+        wall.evaluate();
     }
 }

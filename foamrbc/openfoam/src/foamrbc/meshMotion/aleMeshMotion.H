@@ -10,7 +10,11 @@ Description
     the fluid next to a wall point that slides into a narrowing moves in
     with it (with a zero radial displacement there, slip, the first layer
     of cells was left outside the narrowed wall and folded at the
-    bottleneck's throat, docs/decisions/mesh-motion.md).
+    bottleneck's throat, docs/decisions/mesh-motion.md). The wall condition
+    is directionMixed: the radial component fixed, the axial one free. A
+    normal-slip condition would let the tangent of a sloped wall carry the
+    large axial displacement of the lab frame into the radial one (slope x
+    tens of um), squeezing the fluid inside the narrowing's wall.
 \*---------------------------------------------------------------------------*/
 
 #ifndef foamrbc_aleMeshMotion_H
@@ -37,9 +41,9 @@ protected:
         return initialWallRadius(x);
     }
 
-    //- Wall faces: the normal part of R0(x0 + dx) - R0(x0) along the radial
-    //  direction, dx the face's present axial displacement (the last
-    //  iterate's); the tangential part is free
+    //- Wall faces: the radial component R0(x0 + dx) - R0(x0), dx the face's
+    //  present axial displacement (the last iterate's); the axial component
+    //  free (zero gradient)
     virtual void setWallDisplacement(scalar s);
 
 public:
@@ -49,7 +53,7 @@ public:
     //- Construct; the lab frame reads nothing from cameraProperties
     aleMeshMotion(fvMesh& mesh, const membraneSolid& solid, const dictionary&)
     :
-        fluidMeshMotion(mesh, solid, "cellDisplacement", "fixedNormalSlip")
+        fluidMeshMotion(mesh, solid, "cellDisplacement", "directionMixed")
     {}
 };
 
