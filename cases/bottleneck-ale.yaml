@@ -20,6 +20,9 @@ cells:
   mean_position_um: 30
 time:
   end_s: 4.0
+  # both methods at the same step limit; where the steps are limited by accuracy, not by the outer
+  # iterations (the straight parts), 2 ms is within the transits' scatter (docs/validation/solver-cost.md)
+  max_dt_s: 0.002
 mesh:
   # behind and ahead of the cell the plasma is structured columns that take the lab frame's
   # stretch (x30 behind the cell by the throat) and compression; the 0.5 um mesh around the cell

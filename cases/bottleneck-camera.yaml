@@ -23,3 +23,6 @@ cells:
   mean_position_um: 30
 time:
   end_s: 4.0
+  # both methods at the same step limit; where the steps are limited by accuracy, not by the outer
+  # iterations (the straight parts), 2 ms is within the transits' scatter (docs/validation/solver-cost.md)
+  max_dt_s: 0.002
