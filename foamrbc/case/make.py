@@ -160,6 +160,11 @@ def _template_values(scene: dict, polymesh_dir: Path) -> dict:
         "n_cells": n,
         "last_cell": max(n - 1, 0),
         "mesh_motion": _mesh_motion(scene),
+        # the standard ALE's far field stretches to cells ~50x longer than high, where GAMG with a
+        # Gauss-Seidel smoother took ~300 iterations per pressure solve and DIC-Gauss-Seidel 16
+        # (4.2x less wall time per step); on the camera's isotropic window it costs 1.14x more
+        # (docs/decisions/mesh-motion.md)
+        "p_smoother": "DICGaussSeidel" if layout.far_field(scene) else "GaussSeidel",
         "flow_rate": f"{q:.10g}",
         "outlet_velocity": _outlet_velocity_bc(scene, polymesh_dir, float(profile.radius(win.x_max)), q),
         "inlet_velocity": "type cyclic;" if periodic else "type zeroGradient;",
