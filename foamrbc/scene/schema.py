@@ -279,6 +279,10 @@ def resolve(raw: dict, base_dir: Path | None = None) -> dict:
         raise SceneError("mesh.far_field_margin_um", scene["mesh"]["far_field_margin_um"],
                          f"null unless physics.frame is ale (here {physics['frame']!r}): the far field takes "
                          "the lab frame's stretch, which a camera or periodic window does not have")
+    if scene["mesh"]["far_field_margin_um"] is not None and scene["quality"]["remesh"]:
+        raise SceneError("mesh.far_field_margin_um", scene["mesh"]["far_field_margin_um"],
+                         "null unless quality.remesh is false: the far field is laid out once, around the "
+                         "cells as they start, and a remesh would not lay it out again")
     if scene["physics"]["flow"] or scene["physics"]["species"]:
         from .layout import check_geometry
 

@@ -58,6 +58,8 @@ def make_case_error(tmp_path, capsys, text: str) -> str:
          "physics.frame is camera"),
         ("mesh:\n  far_field_margin_um: 9\n", "mesh.far_field_margin_um", "9", "physics.frame is ale"),
         ("physics:\n  frame: ale\nmesh:\n  far_field_margin_um: -1\n", "mesh.far_field_margin_um", "-1", "> 0"),
+        ("physics:\n  frame: ale\nmesh:\n  far_field_margin_um: 9\n", "mesh.far_field_margin_um", "9",
+         "quality.remesh is false"),
     ],
 )
 def test_bad_scene_names_key_value_and_range(tmp_path, capsys, text, key, value, allowed):
@@ -176,7 +178,8 @@ def test_a_cell_too_small_for_its_membrane_is_a_scene_error():
 def test_the_far_field_surrounds_the_cells_as_they_start():
     from foamrbc.scene import layout, resolve
 
-    scene = resolve({"physics": {"frame": "ale"}, "capillary": {"start_um": 0, "end_um": 300},
+    scene = resolve({"physics": {"frame": "ale"}, "quality": {"remesh": False},
+                     "capillary": {"start_um": 0, "end_um": 300},
                      "cells": {"count": 2, "mean_position_um": 40, "spacing_um": 10},
                      "mesh": {"far_field_margin_um": 9, "far_field_axial_size_um": 2}})
     x_a, x_b, axial = layout.far_field(scene)
