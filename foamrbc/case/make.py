@@ -200,13 +200,21 @@ FREEZE_RIGID_TOLERANCE = {"species": 0.02, "flow": 2e-5}
 
 
 def _mesh_motion(scene: dict) -> str:
-    """membraneProperties' meshMotion entry: the standard ALE's far field, if the scene has one."""
+    """membraneProperties' meshMotion entry: the standard ALE's far field, if the scene has one, and
+    the relaxation of bad faces (mesh.relax_above_deg), if on."""
+    entries = []
     far = layout.far_field(scene)
-    if far is None:
+    if far is not None:
+        entries.append("// the standard ALE's far field (mesh.far_field_margin_um): outside [xa, xb] [m] the\n"
+                       "    // structured columns take the lab frame's axial stretch\n"
+                       f"    farField ({far[0]:.15g} {far[1]:.15g});")
+    relax = scene["mesh"]["relax_above_deg"]
+    if relax:
+        entries.append("// faces above this non-orthogonality [deg] straightened (mesh.relax_above_deg)\n"
+                       f"    relaxNonOrthogonalityAbove {relax:.15g};")
+    if not entries:
         return ""
-    return ("// the standard ALE's far field (mesh.far_field_margin_um): outside [xa, xb] [m] the\n"
-            "// structured columns take the lab frame's axial stretch\n"
-            f"meshMotion {{ farField ({far[0]:.15g} {far[1]:.15g}); }}")
+    return "meshMotion\n{\n    " + "\n    ".join(entries) + "\n}"
 
 
 def _remesh_settled_above(scene: dict) -> float:

@@ -146,6 +146,11 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "far_field_axial_size_um": _positive(
             "standard ALE far field: initial axial width of its columns [um]; default: mesh.size_um",
             None, optional=True),
+        "relax_above_deg": Key(0.0, (int, float),
+                               "after the smoothing, move the fluid points of faces more non-orthogonal "
+                               "than this (or skewed beyond 1) to straighten them, by a quasi-Newton "
+                               "minimisation of the excess [deg]; 0: off (docs/decisions/mesh-motion.md)",
+                               check=lambda v: v == 0 or 20 <= v < 90, allowed="0 (off) or 20 <= angle < 90"),
         "wedge_angle_deg": Key(5.0, (int, float), "wedge angle of the axisymmetric mesh [deg]",
                                check=lambda v: 0 < v <= 10, allowed="0 < angle <= 10"),
     },

@@ -60,6 +60,7 @@ def make_case_error(tmp_path, capsys, text: str) -> str:
         ("physics:\n  frame: ale\nmesh:\n  far_field_margin_um: -1\n", "mesh.far_field_margin_um", "-1", "> 0"),
         ("physics:\n  frame: ale\nmesh:\n  far_field_margin_um: 9\n", "mesh.far_field_margin_um", "9",
          "quality.remesh is false"),
+        ("mesh:\n  relax_above_deg: 10\n", "mesh.relax_above_deg", "10", "0 (off) or 20 <= angle < 90"),
     ],
 )
 def test_bad_scene_names_key_value_and_range(tmp_path, capsys, text, key, value, allowed):
@@ -190,3 +191,18 @@ def test_the_far_field_surrounds_the_cells_as_they_start():
     # clipped to the capillary: no block behind a cell that starts near the inlet
     scene["cells"]["mean_position_um"] = 10
     assert layout.far_field(scene)[0] == 0.0
+
+
+def test_the_mesh_motion_entry_carries_the_far_field_and_the_relaxation():
+    from foamrbc.case.make import _mesh_motion
+    from foamrbc.scene import resolve
+
+    assert _mesh_motion(resolve({})) == ""
+    relaxed = _mesh_motion(resolve({"mesh": {"relax_above_deg": 45}}))
+    assert "relaxNonOrthogonalityAbove 45;" in relaxed and "farField" not in relaxed
+    both = _mesh_motion(resolve({"physics": {"frame": "ale"}, "quality": {"remesh": False},
+                                 "capillary": {"start_um": 0, "end_um": 300},
+                                 "cells": {"mean_position_um": 40},
+                                 "mesh": {"far_field_margin_um": 9, "relax_above_deg": 50}}))
+    assert both.startswith("meshMotion\n{") and both.rstrip().endswith("}")
+    assert "farField (" in both and "relaxNonOrthogonalityAbove 50;" in both

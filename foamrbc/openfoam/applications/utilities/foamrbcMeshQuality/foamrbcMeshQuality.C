@@ -15,8 +15,15 @@ Description
     internal faces.  A face counts for the zone of its owner and of its
     neighbour.
 
+    With -relax ANGLE the fluid points are first moved as rbcFoam's
+    orthogonalRelaxation does (membraneProperties meshMotion
+    relaxNonOrthogonalityAbove): the points of faces above ANGLE deg (or
+    skewed beyond 1), other than those of the membrane_* zones' cells and of
+    patches other than the wedges, and written back over the points read;
+    the figures are then the relaxed mesh's.
+
 Usage
-    foamrbcMeshQuality [-case DIR] [-time T] [-output FILE]
+    foamrbcMeshQuality [-case DIR] [-time T] [-output FILE] [-relax ANGLE]
     (without -output the JSON goes to stdout and Info messages are muted)
 \*---------------------------------------------------------------------------*/
 
@@ -28,6 +35,9 @@ Usage
 #include "primitiveMeshTools.H"
 #include "OFstream.H"
 #include "unitConversion.H"
+#include "orthogonalRelaxation.H"
+#include "wedgePolyPatch.H"
+#include "pointIOField.H"
 
 using namespace Foam;
 
@@ -99,6 +109,12 @@ int main(int argc, char *argv[])
     );
     timeSelector::addOptions(true, false);
     argList::addOption("output", "file", "Write the JSON to this file");
+    argList::addOption
+    (
+        "relax", "angle",
+        "Relax the fluid points of faces above this non-orthogonality [deg]"
+        " first, and write them to the time's points"
+    );
     argList::noParallel();
     argList::noBanner();
 
@@ -125,6 +141,46 @@ int main(int argc, char *argv[])
             IOobject::MUST_READ
         )
     );
+
+    if (args.found("relax"))
+    {
+        bitSet fixed(mesh.nPoints()), onAxis(mesh.nPoints());
+        for (const cellZone& zone : mesh.cellZones())
+        {
+            if (!zone.name().startsWith("membrane")) continue;
+            for (const label celli : zone)
+            {
+                fixed.set(mesh.cellPoints()[celli]);
+            }
+        }
+        for (const polyPatch& pp : mesh.boundaryMesh())
+        {
+            if (!isA<wedgePolyPatch>(pp)) fixed.set(pp.meshPoints());
+        }
+        const scalar tol = 1e-9*mesh.bounds().mag();
+        forAll(mesh.points(), pointi)
+        {
+            const point& p = mesh.points()[pointi];
+            onAxis.set(pointi, Foam::sqrt(sqr(p.y()) + sqr(p.z())) < tol);
+        }
+        const orthogonalRelaxation relaxation
+        (
+            mesh, mesh.points(), fixed, onAxis, args.get<scalar>("relax")
+        );
+        pointField points(mesh.points());
+        relaxation.relax(points);
+        const fileName instance(mesh.pointsInstance());
+        mesh.movePoints(points);
+        pointIOField
+        (
+            IOobject
+            (
+                "points", instance, polyMesh::meshSubDir, mesh,
+                IOobject::NO_READ, IOobject::NO_WRITE, false
+            ),
+            points
+        ).write();
+    }
 
     const vectorField& faceAreas = mesh.faceAreas();
     const vectorField& faceCentres = mesh.faceCentres();

@@ -15,6 +15,8 @@ namespace Foam
     defineRunTimeSelectionTable(fluidMeshMotion, dictionary);
 }
 
+constexpr Foam::scalar Foam::fluidMeshMotion::defaultRelaxAbove;
+
 
 Foam::autoPtr<Foam::fluidMeshMotion> Foam::fluidMeshMotion::New
 (
@@ -145,6 +147,20 @@ Foam::fluidMeshMotion::fluidMeshMotion
     for (const label patchi : fixedPatches_)
     {
         onFixed_.set(mesh.boundaryMesh()[patchi].meshPoints());
+    }
+
+    {
+        bitSet fixed(solid.isMembranePoint());
+        fixed.resize(mesh.nPoints());
+        fixed |= onWall_;
+        fixed |= onEnds_;
+        fixed |= onFixed_;
+        const dictionary* motionDict = solid.dict().findDict("meshMotion");
+        const scalar above =
+            motionDict
+          ? motionDict->getOrDefault<scalar>("relaxNonOrthogonalityAbove", defaultRelaxAbove)
+          : defaultRelaxAbove;
+        relaxation_.reset(new orthogonalRelaxation(mesh, points0_, fixed, onAxis_, above));
     }
 
     SortableList<scalar> sortedX(wx);
@@ -426,5 +442,6 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
         }
         xNew[pointi] = onWedge(pointi, x, max(r, 0));
     }
+    relaxation_->relax(xNew);
     return tnew;
 }

@@ -51,6 +51,7 @@ Description
 #include "volFields.H"
 #include "membraneSolid.H"
 #include "redCellMeasures.H"
+#include "orthogonalRelaxation.H"
 #include "runTimeSelectionTables.H"
 
 namespace Foam
@@ -108,6 +109,12 @@ protected:
 
     //- The smoothing diffusivity, from the reference mesh
     volScalarField diffusivity_;
+
+    //- The relaxation of the fluid points of faces above
+    //  meshMotion.relaxNonOrthogonalityAbove [deg] (default
+    //  defaultRelaxAbove; 0: off) after the smoothing
+    autoPtr<orthogonalRelaxation> relaxation_;
+    static constexpr scalar defaultRelaxAbove = 0;
 
     //- Radius of the initial wall at x
     scalar initialWallRadius(scalar x) const;

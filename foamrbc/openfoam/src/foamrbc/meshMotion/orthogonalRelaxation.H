@@ -1,0 +1,140 @@
+/*---------------------------------------------------------------------------*\
+Class
+    Foam::orthogonalRelaxation
+
+Description
+    Straightens the worst faces of a 2D-axisymmetric (wedge) mesh after the
+    displacement smoothing has placed its fluid points: where a face is more
+    non-orthogonal than `above` (or skewed beyond 1), the movable points of
+    its cells and of three layers of cells around them are moved to minimise
+
+        sum over faces of max(0, cos(above) - cos(theta_f))^2
+                        + 0.1 max(0, skewness_f - 1)^2
+
+    (theta_f the angle between face f's normal and the line joining its
+    cells' centres), by limited-memory BFGS, each point's gradient by
+    central differences of the faces its move changes. The penalty is zero
+    below the threshold, so a mesh that is good enough is left as the
+    smoothing made it. A red cell's cytosol squeezed into a narrowing is
+    stretched x3 along the capillary and sheared; the smoothing spreads the
+    shear by its weights, this step takes it out where it is worst
+    (docs/decisions/mesh-motion.md).
+
+    Works in meridian coordinates (x, r) on the nodes of one wedge patch,
+    each with its partner on the other (the same point on the axis); cell
+    centres are the centroids of the cells' volumes of revolution, which
+    give the mesh's own non-orthogonality to ~0.1 deg. Points that are not
+    movable (membrane, wall, inlet/outlet, processor and other patches)
+    stay; axis points move along the axis only. A trial step is taken only
+    if it lowers the penalty (Armijo) and keeps every cell that was the
+    right way round so. Deterministic: the same points in give the same
+    points out.
+\*---------------------------------------------------------------------------*/
+
+#ifndef foamrbc_orthogonalRelaxation_H
+#define foamrbc_orthogonalRelaxation_H
+
+#include "polyMesh.H"
+#include "bitSet.H"
+#include "vector2D.H"
+#include "typeInfo.H"
+
+namespace Foam
+{
+
+class orthogonalRelaxation
+{
+    //- Threshold's cosine; zero threshold: off
+    scalar cosAbove_;
+
+    //- Front wedge point of each node, and its partner on the back wedge
+    labelList front_, back_;
+
+    //- Unit radial directions of front and back points
+    vectorField frontDir_, backDir_;
+
+    //- Whether a node may move, and whether only along the axis
+    bitSet movable_, axial_;
+
+    //- Each cell's polygon (nodes, in the front face's order) and the sign
+    //  of its area on the reference mesh
+    labelListList cellNodes_;
+    scalarField cellSign_;
+
+    //- Internal faces: their two nodes, owner and neighbour cells
+    List<FixedList<label, 2>> faceNodes_;
+    labelList owner_, neighbour_;
+
+    //- Per node: its cells, and the faces its move changes
+    labelListList nodeCells_, nodeFaces_;
+
+    //- Quasi-Newton iterations at most, the curvature pairs kept, and the
+    //  largest move (relative to the smallest cell's size) below which the
+    //  iteration counts as converged
+    static constexpr label maxIterations = 200;
+    static constexpr label historySize = 8;
+    static constexpr scalar convergedMove = 1e-5;
+
+    //- Skewness above which a face is penalised too, and the weight of
+    //  that penalty: straightening faces alone trades orthogonality for
+    //  skewness (x3 at the throat's entrance)
+    static constexpr scalar skewAbove = 1;
+    static constexpr scalar skewWeight = 0.1;
+
+    // Geometry in meridian coordinates
+
+        vector2D centroid(const UList<vector2D>& X, label celli) const;
+        scalar signedArea(const UList<vector2D>& X, label celli) const;
+        scalar faceCos
+        (
+            const UList<vector2D>& X,
+            const UList<vector2D>& C,
+            label facei
+        ) const;
+        scalar facePenalty
+        (
+            const UList<vector2D>& X,
+            const UList<vector2D>& C,
+            label facei
+        ) const;
+        scalar penalty
+        (
+            const UList<vector2D>& X,
+            const UList<vector2D>& C,
+            label nodei
+        ) const;
+
+public:
+
+    //- Runtime type information (for the debug switch: the penalty before
+    //  and after each relaxation)
+    TypeName("orthogonalRelaxation");
+
+    //- Construct on the reference mesh: points0 the initial points, fixed
+    //  the points that must not move, onAxis the points on the axis;
+    //  aboveDeg the threshold (0: off)
+    orthogonalRelaxation
+    (
+        const polyMesh& mesh,
+        const pointField& points0,
+        const bitSet& fixed,
+        const bitSet& onAxis,
+        scalar aboveDeg
+    );
+
+    //- Whether there is anything to do
+    bool active() const { return cosAbove_ < 1 && front_.size(); }
+
+    //- Relax the movable points of points in place (the faces above the
+    //  threshold, with three layers of cells around them); returns the
+    //  quasi-Newton iterations taken
+    label relax(pointField& points) const;
+
+    //- The largest non-orthogonality [deg] of the internal faces of points
+    //  (meridian estimate, for tests and diagnostics)
+    scalar maxNonOrthogonality(const pointField& points) const;
+};
+
+} // End namespace Foam
+
+#endif

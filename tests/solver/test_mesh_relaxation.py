@@ -1,0 +1,123 @@
+"""The relaxation of bad faces (orthogonalRelaxation, mesh.relax_above_deg) on a distorted wedge mesh.
+
+The seed cell's camera window, its fluid points (plasma and cytosol, not the membrane, not the
+boundary) jittered by a fixed random field until faces reach ~70 degrees, is relaxed by
+foamrbcMeshQuality -relax, which runs rbcFoam's orthogonalRelaxation on it and writes the points
+back. Judged by OpenFOAM's own quality functions (foamrbcMeshQuality's figures equal checkMesh's,
+tests/solver/test_foam.py), not by the relaxation's meridian estimate.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+from collections import Counter
+
+import numpy as np
+import pytest
+
+from foamrbc.foam import build, run_program
+from foamrbc.geometry import ConstantProfile, rbc_shape
+from foamrbc.mesh.measure import read_points, read_polymesh
+from foamrbc.mesh.meridian import mesh_meridian
+
+from test_mesh import SEED_WINDOW, UM, write_case
+
+pytestmark = [pytest.mark.openfoam, pytest.mark.build,
+              pytest.mark.skipif(shutil.which("checkMesh") is None, reason="OpenFOAM not installed")]
+
+#: The threshold relaxed to. The relaxation estimates each face's angle from the centroids of the
+#: cells' volumes of revolution; on the mesh of the throat's entrance that estimate was within
+#: 0.1 deg of OpenFOAM's, so the relaxed mesh may exceed the threshold by that much
+ABOVE_DEG = 45.0
+ESTIMATE_DEG = 0.1
+
+
+def _jittered_seed_mesh(amplitude: float):
+    """The seed cell's window with its movable points displaced at random by amplitude x the local
+    cell size (fixed seed), the membrane's points and the boundary's (axis points along x only) kept."""
+    mesh = mesh_meridian(ConstantProfile(4.25 * UM), [(rbc_shape("seed"), 0.0)], *SEED_WINDOW)
+    points = mesh.points.copy()
+    fixed = np.zeros(len(points), bool)
+    for i, face in enumerate(mesh.faces):
+        if mesh.zone[i].startswith("membrane"):
+            fixed[face] = True
+    edges = Counter()
+    for face in mesh.faces:
+        for a, b in zip(face, np.roll(face, -1)):
+            edges[tuple(sorted((int(a), int(b))))] += 1
+    on_axis = points[:, 1] == 0.0
+    for (a, b), n in edges.items():
+        if n == 1 and not (on_axis[a] and on_axis[b]):
+            fixed[[a, b]] = True
+    size = np.full(len(points), np.inf)
+    for face in mesh.faces:
+        u, v = points[face][1] - points[face][0], points[face][-1] - points[face][0]
+        h = np.sqrt(abs(u[0] * v[1] - u[1] * v[0]))
+        size[face] = np.minimum(size[face], h)
+    step = np.random.default_rng(7).uniform(-1, 1, points.shape) * amplitude * size[:, None]
+    step[fixed] = 0
+    step[on_axis, 1] = 0
+    mesh.points = points + step
+    return mesh, fixed
+
+
+def _quality(case, *args):
+    out = case / "quality.json"
+    run_program("foamrbcMeshQuality", case, ["-output", str(out), *args])
+    return json.loads(out.read_text())["regions"]["mesh"]
+
+
+def test_relaxation_straightens_the_bad_faces_and_moves_only_fluid_points(tmp_path):
+    build(progress=lambda *_: None)
+    mesh, _ = _jittered_seed_mesh(0.35)
+    polymesh, _ = write_case(tmp_path, mesh)
+    before_points = read_points(polymesh / "points")
+    before = _quality(tmp_path)
+    assert before["max_non_orthogonality_deg"] > 60, "the jitter must make bad faces to relax"
+
+    after = _quality(tmp_path, "-relax", str(ABOVE_DEG))
+    after_points = read_points(polymesh / "points")
+    assert after["max_non_orthogonality_deg"] <= ABOVE_DEG + ESTIMATE_DEG
+    assert after["min_cell_volume_m3"] > 0
+    assert after["max_skewness"] <= max(before["max_skewness"], 1.0) + 1e-6
+    assert after["mean_non_orthogonality_deg"] < before["mean_non_orthogonality_deg"]
+
+    moved = np.any(after_points != before_points, axis=1)
+    assert moved.sum() > 0
+    base = read_polymesh(polymesh)
+    # the membrane's points and the boundary's (wall, inlet, outlet) are exactly where they were
+    for name, cells in base.cell_zones.items():
+        if name.startswith("membrane"):
+            offsets = np.concatenate([[0], np.cumsum(base.face_sizes)])
+            faces = np.flatnonzero(np.isin(base.owner, cells))
+            pts = np.concatenate([base.face_points[offsets[f]:offsets[f + 1]] for f in faces])
+            assert not moved[pts].any(), name
+    offsets = np.concatenate([[0], np.cumsum(base.face_sizes)])
+    for name in ("wall", "inlet", "outlet"):
+        patch = base.patches[name]
+        faces = range(patch["startFace"], patch["startFace"] + patch["nFaces"])
+        pts = np.concatenate([base.face_points[offsets[f]:offsets[f + 1]] for f in faces])
+        assert not moved[pts].any(), name
+    # axis points stay on the axis; every point keeps its wedge plane (a front point and its
+    # partner on the back wedge have the same meridian position)
+    r_before = np.hypot(before_points[:, 1], before_points[:, 2])
+    on_axis = r_before < 1e-15
+    assert np.all(after_points[on_axis, 1:] == 0)
+    angle = np.arctan2(after_points[~on_axis, 2], after_points[~on_axis, 1])
+    assert np.allclose(angle, np.arctan2(before_points[~on_axis, 2], before_points[~on_axis, 1]), atol=1e-12)
+    meridian = np.round(np.c_[after_points[:, 0], np.hypot(after_points[:, 1], after_points[:, 2])] / 1e-12)
+    front = np.unique(meridian[~on_axis & (after_points[:, 2] > 0)], axis=0)
+    back = np.unique(meridian[~on_axis & (after_points[:, 2] < 0)], axis=0)
+    assert front.shape == back.shape and np.array_equal(front, back)
+
+
+def test_relaxation_leaves_a_good_mesh_alone(tmp_path):
+    build(progress=lambda *_: None)
+    mesh, _ = _jittered_seed_mesh(0.0)
+    polymesh, _ = write_case(tmp_path, mesh)
+    before_points = read_points(polymesh / "points")
+    before = _quality(tmp_path)
+    threshold = before["max_non_orthogonality_deg"] + 5
+    _quality(tmp_path, "-relax", str(threshold))
+    assert np.array_equal(read_points(polymesh / "points"), before_points)
