@@ -121,3 +121,46 @@ def test_relaxation_leaves_a_good_mesh_alone(tmp_path):
     threshold = before["max_non_orthogonality_deg"] + 5
     _quality(tmp_path, "-relax", str(threshold))
     assert np.array_equal(read_points(polymesh / "points"), before_points)
+
+
+#: capillary-1's start-up: the seed cell turns into a parachute in its first ~50 ms and the plain
+#: motion wears the worst face from 39 to ~61 degrees (tests/solver/test_mesh_motion_startup.py)
+START_UP_S = 0.05
+#: The relaxed runs measured at the throat's entrance stayed within 1.5 deg of the threshold
+#: (45.0-46.5 deg): the relaxation stops on a small move with a residual penalty of ~1e-3, and the
+#: volume correction's dilation moves the points once more after it
+RELAXED_MARGIN_DEG = 3.0
+
+
+def _start_up(tmp_path, name, **mesh):
+    from foamrbc.case import make_case
+    from foamrbc.case.rbc_case import RbcCase
+    from foamrbc.cli import main as cli
+    from foamrbc.scene import load_scene, resolve
+
+    raw = load_scene("capillary-1")
+    base_dir = raw.pop("_base_dir", None)
+    raw["time"].update({"end_s": START_UP_S, "write_interval_s": START_UP_S})
+    raw.setdefault("mesh", {}).update(mesh)
+    raw.setdefault("quality", {}).update({"remesh": False})
+    case = tmp_path / name
+    make_case(resolve(raw, base_dir=base_dir), case, progress=lambda *_: None)
+    assert cli(["run", str(case)]) == 0
+    return RbcCase(case).steps()
+
+
+def test_a_relaxed_start_up_keeps_its_worst_face_at_the_threshold_and_the_same_shape(tmp_path):
+    build(progress=lambda *_: None)
+    plain = _start_up(tmp_path, "plain")
+    relaxed = _start_up(tmp_path, "relaxed", relax_above_deg=ABOVE_DEG)
+    worst_plain = max(r["max_non_orthogonality_deg"] for r in plain)
+    worst_relaxed = max(r["max_non_orthogonality_deg"] for r in relaxed)
+    assert worst_plain > ABOVE_DEG + 10, "the start-up must wear the plain mesh for the test to mean anything"
+    assert worst_relaxed <= ABOVE_DEG + RELAXED_MARGIN_DEG
+    # the relaxation moves fluid points only: the cell's shape and speed at the end of the
+    # start-up are the plain run's to within what the mesh can change (the plain mesh is worn to
+    # ~60 degrees there, and a worn mesh biases L/D by up to 3.5 %, docs/decisions/mesh-motion.md;
+    # measured: L/D -0.64 %, U_cell -0.13 %)
+    assert relaxed[-1]["time_s"] == pytest.approx(plain[-1]["time_s"], rel=1e-9)
+    assert relaxed[-1]["aspect_ratio_0"] == pytest.approx(plain[-1]["aspect_ratio_0"], rel=0.015)
+    assert relaxed[-1]["velocity_x_m_s_0"] == pytest.approx(plain[-1]["velocity_x_m_s_0"], rel=0.005)

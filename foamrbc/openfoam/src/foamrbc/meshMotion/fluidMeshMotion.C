@@ -361,24 +361,58 @@ void Foam::fluidMeshMotion::heldMembraneCells
 }
 
 
-Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
+Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::placement
 (
-    const pointField& membranePositions
-)
+    const pointField& membranePositions,
+    scalar s,
+    const pointField& pointDisplacement
+) const
 {
     const bitSet& isMembrane = solid_.isMembranePoint();
+    tmp<pointField> tnew(new pointField(mesh_.nPoints()));
+    pointField& xNew = tnew.ref();
+    forAll(xNew, pointi)
+    {
+        if (isMembrane.test(pointi))
+        {
+            xNew[pointi] = membranePositions[pointi];
+            continue;
+        }
+        const vector2D m0(meridian(points0_[pointi]));
+        const vector& d = pointDisplacement[pointi];
+        scalar x = m0.x() + s + d.x();
+        scalar r = m0.y() + (d & radialDir_[pointi]);
+        if (onEnds_.test(pointi)) x = m0.x() + s;      // ends: slide radially
+        if (onCyclic_.test(pointi)) r = m0.y();        // cyclic ends: stay matched
+        if (onAxis_.test(pointi)) r = 0;               // axis: slide along it
+        if (onWall_.test(pointi))
+        {
+            if (onEnds_.test(pointi)) x = m0.x() + s;  // corners: with the ends
+            r = wallRadius(x);                          // wall: slide along it
+        }
+        if (onFixed_.test(pointi))                      // fixed patches: pinned
+        {
+            x = m0.x();
+            r = m0.y();
+        }
+        xNew[pointi] = onWedge(pointi, x, max(r, 0));
+    }
+    return tnew;
+}
 
-    // The frame's rigid translation (ale: 0); it never goes through the
-    // variable-diffusivity solve
-    const scalar s = translation(membranePositions);
 
+Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::smooth
+(
+    const pointField& membranePositions,
+    scalar s
+)
+{
     // The displacement (total, from the initial mesh, without the
     // translation), smoothed on the current mesh with the membrane cells
     // held at their material displacement
     labelList heldCells;
     vectorField heldValues;
     heldMembraneCells(membranePositions, vector(s, 0, 0), heldCells, heldValues);
-
 
     // The Laplacian's non-orthogonal correction is explicit: solved once, it
     // takes the previous step's displacement, a lag that feeds back from step
@@ -408,40 +442,67 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
             << "the fluid mesh's displacement still changed by " << change/h
             << " of the smallest cell after " << corrector << " correctors" << endl;
     }
-
-    const pointField pointDisplacement
+    return placement
     (
+        membranePositions,
+        s,
         volPointInterpolation::New(mesh_).interpolate(displacement_)().primitiveField()
     );
+}
 
-    tmp<pointField> tnew(new pointField(mesh_.nPoints()));
-    pointField& xNew = tnew.ref();
-    forAll(xNew, pointi)
+
+Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
+(
+    const pointField& membranePositions
+)
+{
+    const bitSet& isMembrane = solid_.isMembranePoint();
+
+    // With the relaxation the fluid points carry its corrections from step
+    // to step: the relaxation starts from the current (relaxed) mesh moved by
+    // what the smoothing, on that mesh, makes of the membrane's move over
+    // the step (its placement for the new membrane less its placement for
+    // the current one), not from the smoothing's own placement, which is
+    // assembled on the relaxed mesh and drifts further from a good mesh at
+    // every step (docs/decisions/mesh-motion.md)
+    const bool carry = relaxation_->active() && carriesRelaxation_;
+    pointField previousPlacement;
+    if (carry)
     {
-        if (isMembrane.test(pointi))
+        previousPlacement = smooth(mesh_.points(), translation(mesh_.points()));
+    }
+
+    // The frame's rigid translation (ale: 0); it never goes through the
+    // variable-diffusivity solve
+    const scalar s = translation(membranePositions);
+    tmp<pointField> tnew(smooth(membranePositions, s));
+    if (!relaxation_->active()) return tnew;
+
+    pointField& xNew = tnew.ref();
+    if (carry)
+    {
+        // every fluid point, the wall's and the ends' too, moves by the
+        // smoothing's change, then back onto its constraint: the smoothing's
+        // far field (diffusivity 1e-3) is solved only to its correctors'
+        // tolerance, and its own placement of a wall point can differ from
+        // the current one by micrometres from step to step
+        const pointField& current = mesh_.points();
+        forAll(xNew, pointi)
         {
-            xNew[pointi] = membranePositions[pointi];
-            continue;
+            if (isMembrane.test(pointi) || onFixed_.test(pointi)) continue;
+            const vector2D raw(meridian(xNew[pointi]));
+            const vector2D c(meridian(current[pointi]));
+            const vector2D change(raw - meridian(previousPlacement[pointi]));
+            scalar x = c.x() + change.x();
+            scalar r = c.y() + change.y();
+            if (onEnds_.test(pointi)) x = raw.x();       // ends: at the frame's x
+            if (onCyclic_.test(pointi)) r = raw.y();
+            if (onAxis_.test(pointi)) r = 0;
+            if (onWall_.test(pointi)) r = wallRadius(x);
+            xNew[pointi] = onWedge(pointi, x, max(r, 0));
         }
-        const vector2D m0(meridian(points0_[pointi]));
-        const vector& d = pointDisplacement[pointi];
-        scalar x = m0.x() + s + d.x();
-        scalar r = m0.y() + (d & radialDir_[pointi]);
-        if (onEnds_.test(pointi)) x = m0.x() + s;      // ends: slide radially
-        if (onCyclic_.test(pointi)) r = m0.y();        // cyclic ends: stay matched
-        if (onAxis_.test(pointi)) r = 0;               // axis: slide along it
-        if (onWall_.test(pointi))
-        {
-            if (onEnds_.test(pointi)) x = m0.x() + s;  // corners: with the ends
-            r = wallRadius(x);                          // wall: slide along it
-        }
-        if (onFixed_.test(pointi))                      // fixed patches: pinned
-        {
-            x = m0.x();
-            r = m0.y();
-        }
-        xNew[pointi] = onWedge(pointi, x, max(r, 0));
     }
     relaxation_->relax(xNew);
+    carriesRelaxation_ = true;
     return tnew;
 }

@@ -116,6 +116,25 @@ protected:
     autoPtr<orthogonalRelaxation> relaxation_;
     static constexpr scalar defaultRelaxAbove = 0;
 
+    //- Whether the current mesh carries the relaxation's corrections (from
+    //  the first relaxed step of a run on)
+    bool carriesRelaxation_ = false;
+
+    //- Solve the smoothing for the given membrane positions and translation
+    //  s (into displacement_) and return its placement of the points
+    tmp<pointField> smooth(const pointField& membranePositions, scalar s);
+
+    //- The fluid points for the given membrane positions, translation s and
+    //  smoothed point displacement: membrane points where given, the others
+    //  displaced from the initial mesh, on the wall, ends and axis as the
+    //  frame says
+    tmp<pointField> placement
+    (
+        const pointField& membranePositions,
+        scalar s,
+        const pointField& pointDisplacement
+    ) const;
+
     //- Radius of the initial wall at x
     scalar initialWallRadius(scalar x) const;
 

@@ -394,7 +394,7 @@ Foam::label Foam::orthogonalRelaxation::relax(pointField& points) const
     const scalar F0 = F;
     std::vector<scalarField> S, Y;
     label iter = 0;
-    word why("limit");
+    word why("iteration limit");
     for (; iter < maxIterations && F > 0; ++iter)
     {
         scalarField d(-g);
@@ -459,6 +459,7 @@ Foam::label Foam::orthogonalRelaxation::relax(pointField& points) const
         if (moved < convergedMove*length) { why = "small move"; break; }
     }
 
+    if (F <= 0) why = "penalty zero";
     if (debug)
     {
         Info<< "orthogonalRelaxation: penalty " << F0 << " -> " << F << " in " << iter
