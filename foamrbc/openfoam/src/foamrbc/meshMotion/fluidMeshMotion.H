@@ -42,6 +42,13 @@ Description
     mesh.far_field_margin_um) get a diffusivity farFieldSoftening times the
     uniform one, so they take the axial stretch and compression of the lab
     frame and the unstructured region around the cells moves with them.
+        meshMotion { relaxNonOrthogonalityAbove 45; }
+    (mesh.relax_above_deg; 0 or absent: off) straightens the faces above
+    that angle after the smoothing (orthogonalRelaxation). The fluid points
+    then carry its corrections: each step the smoothing is solved for the
+    current membrane and for the new one, every fluid point moves by the
+    difference of the two placements, back onto its wall, end or axis, and
+    the relaxation starts from there.
 \*---------------------------------------------------------------------------*/
 
 #ifndef foamrbc_fluidMeshMotion_H
