@@ -6,7 +6,7 @@ Description
     Straightens the worst faces of a 2D-axisymmetric (wedge) mesh after the
     displacement smoothing has placed its fluid points: where a face is more
     non-orthogonal than `above` (or skewed beyond 1), the movable points of
-    its cells and of three layers of cells around them are moved to minimise
+    its cells and of two layers of cells around them are moved to minimise
 
         sum over faces of max(0, cos(above) - cos(theta_f))^2
                         + 0.1 max(0, skewness_f - 1)^2
@@ -126,7 +126,7 @@ public:
     bool active() const { return cosAbove_ < 1 && front_.size(); }
 
     //- Relax the movable points of points in place (the faces above the
-    //  threshold, with three layers of cells around them); returns the
+    //  threshold, with two layers of cells around them); returns the
     //  quasi-Newton iterations taken
     label relax(pointField& points) const;
 
