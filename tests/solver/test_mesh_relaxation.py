@@ -59,7 +59,7 @@ def _jittered_seed_mesh(amplitude: float):
     step[fixed] = 0
     step[on_axis, 1] = 0
     mesh.points = points + step
-    return mesh, fixed
+    return mesh
 
 
 def _quality(case, *args):
@@ -68,12 +68,15 @@ def _quality(case, *args):
     return json.loads(out.read_text())["regions"]["mesh"]
 
 
-def test_relaxation_straightens_the_bad_faces_and_moves_only_fluid_points(tmp_path):
+def _jittered_case(case, amplitude: float):
+    """The jittered window written as a case: its polyMesh directory, points and quality."""
     build(progress=lambda *_: None)
-    mesh, _ = _jittered_seed_mesh(0.35)
-    polymesh, _ = write_case(tmp_path, mesh)
-    before_points = read_points(polymesh / "points")
-    before = _quality(tmp_path)
+    polymesh, _ = write_case(case, _jittered_seed_mesh(amplitude))
+    return polymesh, read_points(polymesh / "points"), _quality(case)
+
+
+def test_relaxation_straightens_the_bad_faces_and_moves_only_fluid_points(tmp_path):
+    polymesh, before_points, before = _jittered_case(tmp_path, 0.35)
     assert before["max_non_orthogonality_deg"] > 60, "the jitter must make bad faces to relax"
 
     after = _quality(tmp_path, "-relax", str(ABOVE_DEG))
@@ -86,14 +89,13 @@ def test_relaxation_straightens_the_bad_faces_and_moves_only_fluid_points(tmp_pa
     moved = np.any(after_points != before_points, axis=1)
     assert moved.sum() > 0
     base = read_polymesh(polymesh)
+    offsets = np.concatenate([[0], np.cumsum(base.face_sizes)])
     # the membrane's points and the boundary's (wall, inlet, outlet) are exactly where they were
     for name, cells in base.cell_zones.items():
         if name.startswith("membrane"):
-            offsets = np.concatenate([[0], np.cumsum(base.face_sizes)])
             faces = np.flatnonzero(np.isin(base.owner, cells))
             pts = np.concatenate([base.face_points[offsets[f]:offsets[f + 1]] for f in faces])
             assert not moved[pts].any(), name
-    offsets = np.concatenate([[0], np.cumsum(base.face_sizes)])
     for name in ("wall", "inlet", "outlet"):
         patch = base.patches[name]
         faces = range(patch["startFace"], patch["startFace"] + patch["nFaces"])
@@ -113,11 +115,7 @@ def test_relaxation_straightens_the_bad_faces_and_moves_only_fluid_points(tmp_pa
 
 
 def test_relaxation_leaves_a_good_mesh_alone(tmp_path):
-    build(progress=lambda *_: None)
-    mesh, _ = _jittered_seed_mesh(0.0)
-    polymesh, _ = write_case(tmp_path, mesh)
-    before_points = read_points(polymesh / "points")
-    before = _quality(tmp_path)
+    polymesh, before_points, before = _jittered_case(tmp_path, 0.0)
     threshold = before["max_non_orthogonality_deg"] + 5
     _quality(tmp_path, "-relax", str(threshold))
     assert np.array_equal(read_points(polymesh / "points"), before_points)
