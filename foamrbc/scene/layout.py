@@ -122,12 +122,13 @@ def start_size(scene: dict) -> tuple[float, float]:
 
 
 def cell_centres(scene: dict) -> list[float]:
-    """Initial axial centres [m], symmetric about the mean position (in a periodic train, the
-    period's centre)."""
+    """Initial axial centres [m]: evenly spaced about the mean position (in a periodic train, the
+    period's centre), each shifted by its ``cells.offsets_um`` if given."""
     n = scene["cells"]["count"]
     mean = scene["cells"]["mean_position_um"] * UM
     spacing = cell_spacing(scene)
-    return [mean + (k - (n - 1) / 2) * spacing for k in range(n)]
+    offsets = scene["cells"].get("offsets_um") or [0.0] * n
+    return [mean + (k - (n - 1) / 2) * spacing + offsets[k] * UM for k in range(n)]
 
 
 def flow_rate(scene: dict) -> float:
@@ -226,6 +227,7 @@ def check_geometry(scene: dict) -> None:
         raise SceneError(key, scene["cells"].get("tube_hematocrit") or scene["cells"]["spacing_um"],
                          f"a spacing (now {cell_spacing(scene) / UM:.3g} um) > the cell thickness "
                          f"{thickness / UM:.3g} um (centroid-to-centroid; cells would overlap)")
+    _check_offsets(scene, thickness)
     min_gap = scene["mesh"]["gap_cells"] * MIN_GAP_CELL
     for k, xc in enumerate(cell_centres(scene)):
         x = np.linspace(xc - thickness / 2, xc + thickness / 2, 101)
@@ -251,6 +253,31 @@ def check_geometry(scene: dict) -> None:
             raise SceneError("cells.mean_position_um", scene["cells"]["mean_position_um"],
                              f"a camera window (from {win.x_min / UM:.1f} um) inside capillary.start_um "
                              f"({cap['start_um']}); move the cells downstream or shorten mesh.upstream_margin_um")
+
+
+def _check_offsets(scene: dict, thickness: float) -> None:
+    """Shifted cells: one offset per cell, neighbours still apart, a train's cells inside its period."""
+    offsets = scene["cells"].get("offsets_um")
+    if offsets is None:
+        return
+    n = scene["cells"]["count"]
+    if len(offsets) != n:
+        raise SceneError("cells.offsets_um", offsets, f"a list of {n} numbers (one per cell, cells.count {n})")
+    centres = cell_centres(scene)
+    gaps = np.diff(centres)
+    if len(gaps) and gaps.min() <= thickness:
+        k = int(np.argmin(gaps))
+        raise SceneError("cells.offsets_um", offsets,
+                         f"offsets that keep neighbours apart: cells {k} and {k + 1} would be "
+                         f"{gaps[k] / UM:.3g} um apart, not more than the cell thickness {thickness / UM:.3g} um")
+    if is_periodic(scene):
+        win = window(scene)
+        margin = thickness / 2 + scene["membrane"]["thickness_um"] * UM
+        if centres[0] - margin <= win.x_min or centres[-1] + margin >= win.x_max:
+            raise SceneError("cells.offsets_um", offsets,
+                             f"offsets that keep every cell inside the period ({win.x_min / UM:.3g} .. "
+                             f"{win.x_max / UM:.3g} um) by the membrane's thickness: a cell cannot straddle "
+                             "the cyclic ends")
 
 
 def _check_periodic(scene: dict) -> None:

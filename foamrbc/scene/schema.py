@@ -99,6 +99,12 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "radius_um": _positive("cell radius [um]; default: the shape's own (seed 3.67 um)", None, optional=True),
         "spacing_um": _positive("centroid-to-centroid distance between neighbouring cells [um] (seed: 10); "
                                 "periodic frame: the period is count x spacing", 10.0),
+        "offsets_um": Key(None, list, "axial shift of each cell from its evenly spaced place [um], one number per "
+                          "cell (the period stays count x spacing): an uneven start, e.g. to check that a train's "
+                          "steady state does not depend on it; null: evenly spaced",
+                          check=lambda v: all(isinstance(x, (int, float)) and not isinstance(x, bool)
+                                              and math.isfinite(x) for x in v),
+                          allowed="a list of numbers, one per cell, or null", optional=True),
         "tube_hematocrit": Key(None, (int, float), "periodic frame only: the tube hematocrit H_T (cell volume "
                                "over tube volume) that sets the period instead of spacing_um",
                                check=lambda v: 0 < v < 1, allowed="a number in (0, 1), or null", optional=True),
@@ -209,7 +215,8 @@ def builtin_scenes() -> list[str]:
 
 def _type_name(kind) -> str:
     kinds = kind if isinstance(kind, tuple) else (kind,)
-    names = {"int": "an integer", "float": "a number", "bool": "true/false", "str": "a string"}
+    names = {"int": "an integer", "float": "a number", "bool": "true/false", "str": "a string",
+             "list": "a list"}
     return " or ".join(dict.fromkeys(names.get(k.__name__, k.__name__) for k in kinds))
 
 

@@ -11,7 +11,10 @@ the flow rate with the mean pressure gradient G. Checked here, on the smoke cell
 * a period cut around two cells is the same train as one around one: eta_app/mu, U_cell/U_mean
   and L/D agree within 1 % (measured: 0.27 %, 0.20 % and 0.43 % at 0.03 s; the two meshes differ,
   so this is their discretisation difference);
-* the Fåhræus ratio H_T/H_D is U_mean/U_cell, from the hematocrits' own definitions.
+* the Fåhræus ratio H_T/H_D is U_mean/U_cell, from the hematocrits' own definitions;
+* the steady train does not depend on where its cells started: two cells per 16 um started 11 and
+  5 um apart (cells.offsets_um) give the evenly spaced train's eta_app/mu, U_cell/U_mean and L/D
+  within 1 % (measured: 0.46 %, 0.21 %, 0.01 % at 0.03 s).
 """
 
 from __future__ import annotations
@@ -40,12 +43,13 @@ pytestmark = [pytest.mark.openfoam, pytest.mark.build,
 UM = 1e-6
 
 
-def train_scene(count: int, end_s: float = 0.03, **membrane) -> dict:
+def train_scene(count: int, end_s: float = 0.03, offsets_um: list | None = None, **membrane) -> dict:
     return resolve({
         "scene": f"train-{count}",
         "physics": {"frame": "periodic"},
         "capillary": {"profile": "constant", "radius_um": 3.0},
-        "cells": {"count": count, "radius_um": 2.0, "spacing_um": 8.0, "mean_position_um": 0.0},
+        "cells": {"count": count, "radius_um": 2.0, "spacing_um": 8.0, "mean_position_um": 0.0,
+                  "offsets_um": offsets_um},
         "membrane": membrane,
         "mesh": {"size_um": 0.6},
         "time": {"end_s": end_s, "dt_s": 1e-4, "max_dt_s": 1e-3, "write_interval_s": end_s},
@@ -54,17 +58,19 @@ def train_scene(count: int, end_s: float = 0.03, **membrane) -> dict:
 
 @pytest.fixture(scope="module")
 def trains(tmp_path_factory):
-    """The train with one and with two cells per period, run once each for the tests below."""
+    """The train with one and with two cells per period (evenly spaced, or shifted by the
+    offsets), run once each for the tests below."""
     runs = {}
 
-    def get(count):
-        if count not in runs:
+    def get(count, offsets_um=None):
+        key = (count, tuple(offsets_um or ()))
+        if key not in runs:
             build(progress=lambda *_: None)
             case = tmp_path_factory.mktemp(f"train{count}") / "case"
-            make_case(train_scene(count), case, progress=lambda *_: None)
+            make_case(train_scene(count, offsets_um=offsets_um), case, progress=lambda *_: None)
             assert cli(["run", str(case)]) == 0
-            runs[count] = load(case)
-        return runs[count]
+            runs[key] = load(case)
+        return runs[key]
 
     return get
 
@@ -117,6 +123,23 @@ def test_the_flow_rate_is_held_and_the_train_becomes_steady(trains):
 def test_two_cells_per_double_period_are_the_same_train(trains):
     one, two = case_summary(trains(1)), case_summary(trains(2))
     assert two["tube_hematocrit"] == pytest.approx(one["tube_hematocrit"], rel=1e-3)
+    for name in ("apparent_viscosity_ratio", "U_cell_over_U_mean", "L_D"):
+        assert two[name] == pytest.approx(one[name], rel=0.01), name
+
+
+def test_the_steady_train_does_not_depend_on_an_uneven_start(trains):
+    # Two cells per 16 um started 11 and 5 um apart (centroids), against the even 8 and 8. A
+    # disturbance of Stokes flow in a tube decays along it as exp(-4.47 x / R) (the slowest
+    # axisymmetric eigenmode, Re(lambda R) = 4.47): across the ~3 um of plasma the closer pair
+    # leaves between its cells (R = 3 um) each cell feels ~1 % of its neighbour's disturbance, so
+    # the train is the even one to well within 1 %. (Started 13 and 3 um apart, ~1 um of plasma,
+    # it is not: eta_app/mu -2.9 %, L/D +2.1 %: docs/validation/verification.md.)
+    even, uneven = trains(2), trains(2, [-1.5, 1.5])
+    x = np.asarray(uneven.cells["centroid_x_m"])
+    assert x[0, 1] - x[0, 0] == pytest.approx(11 * UM, abs=0.01 * UM)
+    assert abs((x[-1, 1] - x[-1, 0]) / UM - 11) < 0.5  # still uneven at the end: what is compared
+    one, two = case_summary(even), case_summary(uneven)
+    assert two["apparent_viscosity_change_last_10pc"] < 1e-3  # steady
     for name in ("apparent_viscosity_ratio", "U_cell_over_U_mean", "L_D"):
         assert two[name] == pytest.approx(one[name], rel=0.01), name
 

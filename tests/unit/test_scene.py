@@ -126,6 +126,30 @@ def test_a_periodic_train_refuses_what_cannot_repeat(override, key):
         _train(**override)
 
 
+def test_offsets_shift_the_cells_from_their_even_places():
+    from foamrbc.scene import layout
+
+    even = layout.cell_centres(_train(cells__count=2))
+    shifted = _train(cells__count=2, cells__offsets_um=[-1.5, 2.0])
+    assert layout.cell_centres(shifted) == pytest.approx([even[0] - 1.5e-6, even[1] + 2.0e-6], abs=1e-15)
+    assert layout.period(shifted) == layout.period(_train(cells__count=2))  # the period stays N x spacing
+
+
+@pytest.mark.parametrize("offsets, allowed", [
+    ([1.0], "a list of 2 numbers"),                              # one per cell
+    ([3.5, -3.5], "keep neighbours apart"),                      # 1 um apart: the cell is 1.3 um thick
+    ([8.5, 0.0], "keep neighbours apart"),                       # the first passes the second
+    ([-3.6, 0.0], "inside the period"),                          # straddles the cyclic inlet
+    ([0.0, "a"], "a list of numbers"),
+])
+def test_bad_offsets_name_the_key_and_why(offsets, allowed):
+    from foamrbc.errors import SceneError
+
+    with pytest.raises(SceneError, match=r"cells\.offsets_um") as err:
+        _train(cells__count=2, cells__offsets_um=offsets)
+    assert allowed in str(err.value)
+
+
 def test_tube_hematocrit_belongs_to_a_periodic_train():
     from foamrbc.errors import SceneError
     from foamrbc.scene import resolve
