@@ -12,9 +12,10 @@ the flow rate with the mean pressure gradient G. Checked here, on the smoke cell
   and L/D agree within 1 % (measured: 0.27 %, 0.20 % and 0.43 % at 0.03 s; the two meshes differ,
   so this is their discretisation difference);
 * the Fåhræus ratio H_T/H_D is U_mean/U_cell, from the hematocrits' own definitions;
-* the steady train does not depend on where its cells started: two cells per 16 um started 11 and
-  5 um apart (cells.offsets_um) give the evenly spaced train's eta_app/mu, U_cell/U_mean and L/D
-  within 1 % (measured: 0.46 %, 0.21 %, 0.01 % at 0.03 s).
+* cells a tube radius apart do not feel each other: two cells per 16 um started 11 and 5 um apart
+  (cells.offsets_um) give the evenly spaced train's eta_app/mu, U_cell/U_mean and L/D within 1 %
+  (measured: 0.46 %, 0.21 %, 0.01 % at 0.03 s; closer cells form a bound pair:
+  benchmarks/train_uneven_start.py, docs/validation/verification.md).
 """
 
 from __future__ import annotations
@@ -127,13 +128,14 @@ def test_two_cells_per_double_period_are_the_same_train(trains):
         assert two[name] == pytest.approx(one[name], rel=0.01), name
 
 
-def test_the_steady_train_does_not_depend_on_an_uneven_start(trains):
+def test_cells_a_tube_radius_apart_do_not_feel_each_other(trains):
     # Two cells per 16 um started 11 and 5 um apart (centroids), against the even 8 and 8. A
     # disturbance of Stokes flow in a tube decays along it as exp(-4.47 x / R) (the slowest
-    # axisymmetric eigenmode, Re(lambda R) = 4.47): across the ~3 um of plasma the closer pair
-    # leaves between its cells (R = 3 um) each cell feels ~1 % of its neighbour's disturbance, so
-    # the train is the even one to well within 1 %. (Started 13 and 3 um apart, ~1 um of plasma,
-    # it is not: eta_app/mu -2.9 %, L/D +2.1 %: docs/validation/verification.md.)
+    # axisymmetric eigenmode, lambda R = 4.466 + 1.467i): across the ~3 um of plasma the closer
+    # pair leaves between its cells (R = 3 um) each cell feels ~1 % of its neighbour's
+    # disturbance, so the train is the even one to well within 1 %. (Started 13 and 3 um apart,
+    # ~1 um of plasma, the two become a bound pair 3.9 um apart, the trailing cell's L/D 5 % below
+    # the leading one's.)
     even, uneven = trains(2), trains(2, [-1.5, 1.5])
     x = np.asarray(uneven.cells["centroid_x_m"])
     assert x[0, 1] - x[0, 0] == pytest.approx(11 * UM, abs=0.01 * UM)
