@@ -427,6 +427,8 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::smooth
     solverControls.set("relTol", 0.01);
     label corrector = 0;
     scalar change = GREAT;
+    scalar calmest = GREAT;
+    vectorField calmestDisplacement(displacement_.primitiveField());
     for (; corrector < maxMotionCorrectors && change > motionTolerance*h; ++corrector)
     {
         const vectorField previous(displacement_.primitiveField());
@@ -435,12 +437,30 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::smooth
         dEqn.setValues(heldCells, heldValues);
         dEqn.solve(solverControls);
         change = gMax(mag(displacement_.primitiveField() - previous)());
+        if (change < calmest)
+        {
+            calmest = change;
+            calmestDisplacement = displacement_.primitiveField();
+        }
     }
     if (change > motionTolerance*h)
     {
         WarningInFunction
             << "the fluid mesh's displacement still changed by " << change/h
             << " of the smallest cell after " << corrector << " correctors" << endl;
+        // On a mesh already near a fold the explicit non-orthogonal
+        // correction can diverge (a 12 um train with the area term: 2.6e5
+        // cells in one corrector, then a floating-point exception in the
+        // moved mesh's weights). The iterate that changed least is a finite
+        // mesh the quality check can judge: it retries the step or remeshes
+        if (change > max(calmest, h))
+        {
+            displacement_.primitiveFieldRef() = calmestDisplacement;
+            displacement_.correctBoundaryConditions();
+            WarningInFunction
+                << "the correctors diverged: kept the iterate that changed by "
+                << calmest/h << " of the smallest cell" << endl;
+        }
     }
     return placement
     (
