@@ -128,3 +128,24 @@ def test_the_seeds_3_um_bottleneck(tmp_path):
     proc, rows = _run(tmp_path, scene)
     _check(proc, rows, 1, end)
     assert float(rows[-1]["velocity_x_m_s_0"]) > 1.1 * float(rows[0]["velocity_x_m_s_0"])
+
+
+def test_a_train_whose_cell_nearly_fills_the_period(tmp_path):
+    # An Evans-Fung train in a 12 um tube with the membrane's area term (pries-trains-area): a
+    # 7.1 um period for a cell 7.8 um across, its rear ~2 um from the inlet. The fluid next to the
+    # ends drifted 0.44 um behind the frame in 5 ms; with the ends held at the frame's x the
+    # column next to the inlet was squashed to nothing at ~5.3 ms (45 -> 76 deg in two steps, then
+    # a floating-point exception in the mesh motion or the next linear solve). The ends now move
+    # with the fluid next to them.
+    end = 0.0075
+    scene = _scene("train",
+                   physics={"freeze_steady_flow": True},
+                   capillary={"radius_um": 6.0},
+                   cells={"shape": "evans-fung", "tube_hematocrit": 0.1177},
+                   membrane={"area_modulus_Pa": 1695.0},
+                   flow={"mean_velocity_m_s": 1.0e-3, "reference_diameter_um": 12.0},
+                   time={"end_s": end, "dt_s": 5.0e-5, "max_dt_s": 5.0e-4, "write_interval_s": end})
+    proc, rows = _run(tmp_path, scene)
+    assert _check(proc, rows, 1, end) == 0
+    # the ends kept the mesh next to them: no fold, no remesh
+    assert max(float(r["max_non_orthogonality_deg"]) for r in rows) < 60

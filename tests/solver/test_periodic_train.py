@@ -9,12 +9,12 @@ the flow rate with the mean pressure gradient G. Checked here, on the smoke cell
 * the flow rate is held to 1e-6 at every step (rbcFoam's flowRateTolerance is 1e-8);
 * the train becomes steady: eta_app/mu changes by less than 1e-3 over the last 10 % of the run;
 * a period cut around two cells is the same train as one around one: eta_app/mu, U_cell/U_mean
-  and L/D agree within 1 % (measured: 0.27 %, 0.20 % and 0.43 % at 0.03 s; the two meshes differ,
+  and L/D agree within 1 % (measured: 0.34 %, 0.19 % and 0.47 % at 0.03 s; the two meshes differ,
   so this is their discretisation difference);
 * the Fåhræus ratio H_T/H_D is U_mean/U_cell, from the hematocrits' own definitions;
 * cells a tube radius apart do not feel each other: two cells per 16 um started 11 and 5 um apart
   (cells.offsets_um) give the evenly spaced train's eta_app/mu, U_cell/U_mean and L/D within 1 %
-  (measured: 0.46 %, 0.21 %, 0.01 % at 0.03 s; closer cells form a bound pair:
+  (measured: 0.43 %, 0.22 %, 0.04 % at 0.03 s; closer cells form a bound pair:
   benchmarks/train_uneven_start.py, docs/validation/verification.md).
 """
 

@@ -369,6 +369,26 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::placement
 ) const
 {
     const bitSet& isMembrane = solid_.isMembranePoint();
+    // A periodic window's ends may sit anywhere along the train: they move
+    // axially with the smoothing's mean displacement on them (the same for
+    // both, which the cyclic displacement makes equal), so they stay planar,
+    // a period apart, and with the fluid next to them. Held at the frame's x
+    // instead, a period the cell nearly fills squashed its end cells: an
+    // Evans-Fung train in a 12 um tube (7.1 um period) whose fluid drifted
+    // 0.44 um behind the frame folded the column next to the inlet
+    scalar endShift = 0;
+    {
+        scalar sum = 0;
+        label n = 0;
+        for (const label pointi : onCyclic_)
+        {
+            sum += pointDisplacement[pointi].x();
+            ++n;
+        }
+        reduce(sum, sumOp<scalar>());
+        reduce(n, sumOp<label>());
+        if (n) endShift = sum/n;
+    }
     tmp<pointField> tnew(new pointField(mesh_.nPoints()));
     pointField& xNew = tnew.ref();
     forAll(xNew, pointi)
@@ -378,16 +398,18 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::placement
             xNew[pointi] = membranePositions[pointi];
             continue;
         }
+        const scalar endX =
+            onCyclic_.test(pointi) ? endShift : 0;
         const vector2D m0(meridian(points0_[pointi]));
         const vector& d = pointDisplacement[pointi];
         scalar x = m0.x() + s + d.x();
         scalar r = m0.y() + (d & radialDir_[pointi]);
-        if (onEnds_.test(pointi)) x = m0.x() + s;      // ends: slide radially
-        if (onCyclic_.test(pointi)) r = m0.y();        // cyclic ends: stay matched
-        if (onAxis_.test(pointi)) r = 0;               // axis: slide along it
+        if (onEnds_.test(pointi)) x = m0.x() + s + endX;      // ends: slide radially
+        if (onCyclic_.test(pointi)) r = m0.y();               // cyclic ends: stay matched
+        if (onAxis_.test(pointi)) r = 0;                      // axis: slide along it
         if (onWall_.test(pointi))
         {
-            if (onEnds_.test(pointi)) x = m0.x() + s;  // corners: with the ends
+            if (onEnds_.test(pointi)) x = m0.x() + s + endX;  // corners: with the ends
             r = wallRadius(x);                          // wall: slide along it
         }
         if (onFixed_.test(pointi))                      // fixed patches: pinned

@@ -79,8 +79,8 @@ protected:
 
     //- Point kinds
     bitSet onAxis_, onWall_, onEnds_;
-    //- End points on a cyclic pair: they keep their radius, so the pair
-    //  stays matched
+    //- End points on a cyclic pair: they keep their radius and move
+    //  axially together, so the pair stays matched
     bitSet onCyclic_;
 
     //- Patches whose points stay at their initial positions
