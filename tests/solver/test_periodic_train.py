@@ -134,8 +134,8 @@ def test_cells_a_tube_radius_apart_do_not_feel_each_other(trains):
     # axisymmetric eigenmode, lambda R = 4.466 + 1.467i): across the ~3 um of plasma the closer
     # pair leaves between its cells (R = 3 um) each cell feels ~1 % of its neighbour's
     # disturbance, so the train is the even one to well within 1 %. (Started 13 and 3 um apart,
-    # ~1 um of plasma, the two become a bound pair 3.9 um apart, the trailing cell's L/D 5 % below
-    # the leading one's.)
+    # ~1 um of plasma, the two become a bound pair ~4 um apart, the trailing cell's L/D 3-5 %
+    # below the leading one's.)
     even, uneven = trains(2), trains(2, [-1.5, 1.5])
     x = np.asarray(uneven.cells["centroid_x_m"])
     assert x[0, 1] - x[0, 0] == pytest.approx(11 * UM, abs=0.01 * UM)
