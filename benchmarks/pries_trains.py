@@ -32,6 +32,7 @@ def model_points(studies: list[Path]) -> tuple[pd.DataFrame, pd.DataFrame]:
     rest = frame[frame.state != "finished"][["study", "case", "state", "reason"]]
     done["D_um"] = (2 * done["capillary.radius_um"]).round(2)
     done["mu0_uN_m"] = (done["membrane.shear_modulus_Pa"] * done["membrane.thickness_um"]).round(2)
+    done["K_over_G0"] = (done["membrane.area_modulus_Pa"] / done["membrane.shear_modulus_Pa"]).round(1)
     done["pries_eta"] = pries.relative_apparent_viscosity(done.D_um, done.discharge_hematocrit)
     done["pries_fahraeus"] = pries.fahraeus_ratio(done.D_um, done.discharge_hematocrit)
     done["eta_difference"] = done.apparent_viscosity_ratio / done.pries_eta - 1
@@ -48,7 +49,7 @@ def table(points: pd.DataFrame) -> str:
     for _, p in points.iterrows():
         rows.append(
             f"| {p.study} | {p.D_um:g} | {p['cells.shape']} | {p.mu0_uN_m:g} "
-            f"| {p['membrane.area_modulus_Pa'] / p['membrane.shear_modulus_Pa']:g} "
+            f"| {p.K_over_G0:g} "
             f"| {p['fluid.plasma_viscosity_Pa_s'] * 1e3:g} | {p['mesh.size_um']:g} | {p['flow.mean_velocity_m_s'] * 1e3:g} "
             f"| {p.tube_hematocrit:.3f} | {p.discharge_hematocrit:.3f} | {p.L_D:.3f} "
             f"| {p.cell_length_m * 1e6:.2f}, {p.cell_length_m * 1e6 / p.L_D:.2f} | {100 * p.area_drift_max:+.1f} % "
@@ -70,15 +71,17 @@ def figures(points: pd.DataFrame, out: Path) -> list[Path]:
          "relative apparent viscosity η_app/μ"),
         ("validation-train-fahraeus", pries.fahraeus_ratio, "fahraeus_ratio", "Fåhræus ratio H_T/H_D"),
     ):
-        fig = Figure(figsize=(7.0, 5.2))
+        fig = Figure(figsize=(7.0, 6.4))
         FigureCanvasAgg(fig)
         ax = fig.add_subplot()
         for h, style in zip(CURVE_HEMATOCRITS, ("-", "--")):
             ax.plot(d, law(d, h), style, color="0.4", label=f"Pries et al. {'1992' if 'visc' in name else '1990'}, "
                                                               f"H_D = {h:g}")
-        for (study, shape, mu0), group in points.groupby(["study", "cells.shape", "mu0_uN_m"]):
+        for (study, shape, mu0, area), group in points.groupby(["study", "cells.shape", "mu0_uN_m", "K_over_G0"]):
+            term = f", K {area:g} G0" if area else ""
             sc = ax.scatter(group.D_um, group[column], c=group.discharge_hematocrit, cmap="viridis", vmin=0.1,
-                            vmax=0.45, zorder=3, label=f"model, {study} ({shape}, μ0 {mu0:g})")
+                            vmax=0.45, zorder=3, marker="^" if area else "o",
+                            label=f"model, {study} ({shape}, μ0 {mu0:g}{term})")
         law_column = "pries_eta" if "visc" in name else "pries_fahraeus"
         ax.scatter(points.D_um, points[law_column], marker="x", color="k", zorder=4,
                    label="the law at the model's D and H_D")
@@ -88,7 +91,7 @@ def figures(points: pd.DataFrame, out: Path) -> list[Path]:
         ax.set_xlabel("tube diameter D [µm]")
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(0.0, -0.14), ncol=2, frameon=False)
+        ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(0.0, -0.14), ncol=1, frameon=False)
         fig.tight_layout()
         path = out / f"{name}.png"
         fig.savefig(path, dpi=110)
