@@ -38,8 +38,11 @@ import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
+import yaml
+
 from ..case.rbc_case import RbcCase
 from ..errors import FoamrbcError
+from ..scene.schema import SCHEMA
 from .sweep import Sweep, scene_text
 
 LOG_HEADER = ["utc", "case", "event", "wall_s", "reason"]
@@ -76,7 +79,7 @@ def prepare(sweep: Sweep, study: Path) -> None:
     for c in sweep.combinations:
         text = scene_text(c)
         made = RbcCase(case_dir(study, c.name))
-        if made.is_case() and made.scene_file.read_text() != text:
+        if made.is_case() and not same_scene(made.scene_file.read_text(), text):
             raise FoamrbcError(
                 f"{made.path} was made from another scene than the sweep now gives for {c.name} (the sweep file "
                 f"or foamrbc changed since); use another -o, or --restart to make and run every case again")
@@ -88,6 +91,28 @@ def prepare(sweep: Sweep, study: Path) -> None:
     write_study_record(study, {"study": sweep.name, "description": sweep.description, "base": sweep.base,
                                "set": sweep.fixed, "keys": sweep.keys,
                                "cases": [{"name": c.name, "values": c.values} for c in sweep.combinations]})
+
+
+def same_scene(made: str, wanted: str) -> bool:
+    """Whether a case's scene file is the scene a sweep now gives.
+
+    Keys that the case's scene does not have and the sweep's has at their schema defaults do not
+    count: they are keys a later foamrbc added, and a new key's default is what foamrbc did
+    before it existed (cells.offsets_um null: evenly spaced), so a study made before an upgrade
+    still resumes. Any other difference does."""
+    if made == wanted:
+        return True
+    old, new = yaml.safe_load(made), yaml.safe_load(wanted)
+    if not isinstance(old, dict) or not isinstance(new, dict):
+        return False
+    for section, keys in SCHEMA.items():
+        had, has = old.get(section), new.get(section)
+        if not isinstance(had, dict) or not isinstance(has, dict):
+            continue
+        for key, spec in keys.items():
+            if key not in had and key in has and has[key] == spec.default:
+                del has[key]
+    return old == new
 
 
 def write_study_record(study: Path, record: dict) -> None:

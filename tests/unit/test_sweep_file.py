@@ -209,3 +209,25 @@ def test_a_kinetics_key_can_be_swept(tmp_path):
     path.write_text("sweep: k\nbase: smoke\nvary:\n  kinetics.solver: [1, 2]\n")
     with pytest.raises(SweepError, match="kinetics.solver"):
         load_sweep(path)
+
+
+def test_a_study_made_before_a_new_key_still_resumes(tmp_path):
+    # a case whose scene.yaml predates a key (here cells.offsets_um, default null) is the scene the
+    # sweep gives if that key is at its default; any other difference is refused
+    from foamrbc.errors import FoamrbcError
+    from foamrbc.study.execute import case_dir, prepare
+
+    sweep = load_sweep(sweep_file(tmp_path, "base: smoke\nvary:\n  capillary.radius_um: [3.0]\n"))
+    combination = sweep.combinations[0]
+    raw = yaml.safe_load(scene_text(combination))
+    assert "offsets_um" in raw["cells"] and raw["cells"]["offsets_um"] is None
+    del raw["cells"]["offsets_um"]
+    case = case_dir(tmp_path / "study", combination.name)
+    case.mkdir(parents=True)
+    (case / "scene.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
+    prepare(sweep, tmp_path / "study")  # no error: the same scene
+
+    raw["cells"]["spacing_um"] = 12.0  # a real difference
+    (case / "scene.yaml").write_text(yaml.safe_dump(raw, sort_keys=False))
+    with pytest.raises(FoamrbcError, match="another scene"):
+        prepare(sweep, tmp_path / "study")
