@@ -127,7 +127,11 @@ def cell_centres(scene: dict) -> list[float]:
     n = scene["cells"]["count"]
     mean = scene["cells"]["mean_position_um"] * UM
     spacing = cell_spacing(scene)
-    offsets = scene["cells"].get("offsets_um") or [0.0] * n
+    offsets = scene["cells"].get("offsets_um")
+    if offsets is None:
+        offsets = [0.0] * n
+    elif len(offsets) != n:
+        raise SceneError("cells.offsets_um", offsets, f"a list of {n} numbers (one per cell, cells.count {n})")
     return [mean + (k - (n - 1) / 2) * spacing + offsets[k] * UM for k in range(n)]
 
 
@@ -260,10 +264,7 @@ def _check_offsets(scene: dict, thickness: float) -> None:
     offsets = scene["cells"].get("offsets_um")
     if offsets is None:
         return
-    n = scene["cells"]["count"]
-    if len(offsets) != n:
-        raise SceneError("cells.offsets_um", offsets, f"a list of {n} numbers (one per cell, cells.count {n})")
-    centres = cell_centres(scene)
+    centres = cell_centres(scene)  # refuses a list of the wrong length
     gaps = np.diff(centres)
     if len(gaps) and gaps.min() <= thickness:
         k = int(np.argmin(gaps))

@@ -150,6 +150,15 @@ def test_bad_offsets_name_the_key_and_why(offsets, allowed):
     assert allowed in str(err.value)
 
 
+def test_offsets_of_the_wrong_length_are_refused_in_a_camera_scene():
+    # the camera window is laid out around the cells, before the other checks of the offsets
+    from foamrbc.errors import SceneError
+    from foamrbc.scene import resolve
+
+    with pytest.raises(SceneError, match=r"cells\.offsets_um.*a list of 3 numbers"):
+        resolve({"cells": {"count": 3, "offsets_um": [0.0, 1.0]}})
+
+
 def test_tube_hematocrit_belongs_to_a_periodic_train():
     from foamrbc.errors import SceneError
     from foamrbc.scene import resolve
