@@ -58,7 +58,7 @@ def _cmd_make_case(args) -> int:
 def _cmd_run(args) -> int:
     from .run import run_case
 
-    run_case(Path(args.case), restart=args.restart, processes=args.np)
+    run_case(Path(args.case), restart=args.restart, processes=args.np, end_s=args.end_s)
     return 0
 
 
@@ -184,6 +184,9 @@ def parser() -> argparse.ArgumentParser:
     s = sub.add_parser("run", help="run a case made by make-case (builds the solver if needed; resumes)")
     s.add_argument("case", metavar="CASE", help="case directory")
     s.add_argument("--restart", action="store_true", help="discard previous results and start again")
+    s.add_argument("--end-s", type=float, metavar="T",
+                   help="run to this end time [s] instead of the scene's: a run that finished at its end time "
+                        "goes on from its last written time, results kept (rbcFoam runs)")
     s.add_argument("--np", type=int, default=1, metavar="N",
                    help="processes: plasma-only scenes decompose the mesh and run simpleFoam under mpirun; "
                         "the tweezers scene assembles and factorises on N threads; scenes with red cells refuse N > 1 "

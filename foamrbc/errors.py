@@ -19,6 +19,12 @@ class SceneError(FoamrbcError):
         super().__init__(f"scene key '{key}': got {value!r}; allowed: {allowed}")
 
 
+class UsageError(FoamrbcError):
+    """A command-line option's value that foamrbc cannot use: names the option, the value and why."""
+
+    exit_code = 2
+
+
 class OpenFOAMError(FoamrbcError):
     """An OpenFOAM program failed; carries its FOAM FATAL ERROR text and log path."""
 

@@ -265,6 +265,19 @@ class RbcCase:
         (self.path / STATE).mkdir(exist_ok=True)
         (self.path / FINISHED).write_text(text.rstrip("\n") + "\n")
 
+    def clear_finished(self) -> None:
+        (self.path / FINISHED).unlink(missing_ok=True)
+
+    def set_end_time(self, end_s: float) -> None:
+        """Move the run's end time: the scene file's ``time.end_s`` and controlDict's ``endTime``."""
+        from ..scene import dump_scene, load_scene
+
+        scene = load_scene(self.require().scene_file)
+        scene["time"]["end_s"] = float(end_s)
+        self.scene_file.write_text(dump_scene(scene))
+        self.control_dict["endTime"] = float(end_s)
+        self.__dict__.pop("scene", None)  # the cached scene is the old one
+
     def is_made(self) -> bool:
         """make-case completed (it writes ``case-summary.json`` last)."""
         return self.is_case() and (self.path / CASE_SUMMARY).is_file()

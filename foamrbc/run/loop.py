@@ -26,7 +26,7 @@ from tqdm import tqdm
 from ..scene import layout
 from ..case import application, needs_mesh
 from ..case.rbc_case import RbcCase
-from ..errors import FoamrbcError, MissingPhysicsError
+from ..errors import FoamrbcError, MissingPhysicsError, UsageError
 
 def plasma_resistance(case: Path, scene: dict) -> dict:
     """Δp/Q of the solved window and the plasma-only Poiseuille value for a constant radius."""
@@ -232,8 +232,36 @@ def _refuse_parallel(scene: dict, processes: int) -> None:
         "and the tweezers scene take --np")
 
 
-def run_case(case: Path, restart: bool = False, processes: int = 1) -> None:
-    """Run (or resume) a case; ``processes`` > 1 runs in parallel where the scene's solver can (--np)."""
+def extend(rbc: RbcCase, end_s: float) -> None:
+    """Give an rbcFoam case a later end time (``foamrbc run --end-s``): a run that finished at its end
+    time goes on from its last written time; one that has not finished runs to the new end. Refused
+    for other solvers, for a time not after the last written one, and for a run that ended for
+    another reason than its end time (a camera window at the capillary's end, an ALE mesh at its
+    quality limit), which a later end time would not take further."""
+    scene = rbc.scene
+    if application(scene) != "rbcFoam":
+        raise UsageError(f"--end-s {end_s:g}: scene '{scene['scene']}' is not an rbcFoam run (its solver is "
+                           f"{application(scene)}); only runs of red cells go on in time")
+    times = [t for t, _ in rbc.times()]
+    latest = max(times) if times else 0.0
+    if not (math.isfinite(end_s) and end_s > latest):
+        raise UsageError(f"--end-s {end_s:g}: allowed is a time after the last written one, {latest:g} s")
+    if rbc.finished() is not None:
+        status = rbc.status()
+        if status is None or status.state != "finished" or status.reason != "end time reached":
+            why = f"{status.state}: {status.reason}" if status else rbc.finished()
+            raise UsageError(f"--end-s {end_s:g}: the run ended for another reason than its end time ({why}); "
+                               "a later end time would not take it further")
+        rbc.clear_finished()
+        rbc.clear_status()
+    rbc.set_end_time(end_s)
+    print(f"{rbc.path}: end time {end_s:g} s (scene.yaml time.end_s, controlDict endTime); going on from "
+          f"t = {latest:g} s")
+
+
+def run_case(case: Path, restart: bool = False, processes: int = 1, end_s: float | None = None) -> None:
+    """Run (or resume) a case; ``processes`` > 1 runs in parallel where the scene's solver can (--np);
+    ``end_s`` moves the end time first (:func:`extend`)."""
     from ..foam.parallel import check_processes
 
     rbc = RbcCase(case).require()
@@ -242,6 +270,9 @@ def run_case(case: Path, restart: bool = False, processes: int = 1) -> None:
     _refuse_parallel(scene, processes)  # before --restart discards anything
     if restart:
         rbc.discard_results()
+    if end_s is not None:
+        extend(rbc, end_s)
+        scene = rbc.scene
     done = rbc.finished()
     if done is not None:
         print(f"{case}: already finished ({done}); use --restart to run it again")

@@ -101,6 +101,30 @@ def test_killed_species_run_resumes_to_the_same_species_series(tmp_path):
     assert max(abs(float(r["o2_balance_run"])) for r in b) < 1e-9
 
 
+def test_a_finished_run_goes_on_to_a_later_end_time(tmp_path, capsys):
+    # `foamrbc run CASE --end-s T` on a run that finished at its end time continues it from its
+    # last written time: the same restart as a killed run's, so the same series within its bounds
+    build(progress=lambda *_: None)
+    whole = _smoke_case(tmp_path / "whole")
+    assert main(["run", str(whole)]) == 0
+    short = _smoke_case(tmp_path / "short")
+    RbcCase(short).set_end_time(3e-4)
+    assert main(["run", str(short)]) == 0
+    assert len(_rows(short)) == 3
+    assert main(["run", str(short)]) == 0 and "already finished" in capsys.readouterr().out
+    # not before the last written time
+    assert main(["run", str(short), "--end-s", "2e-4"]) == 2
+    assert "--end-s 0.0002: allowed is a time after the last written one, 0.0003 s" in capsys.readouterr().err
+    assert main(["run", str(short), "--end-s", str(STEPS * 1e-4)]) == 0
+    a, b = _rows(whole), _rows(short)
+    assert [float(r["time_s"]) for r in b] == pytest.approx([float(r["time_s"]) for r in a], rel=1e-9, abs=0)
+    bounds = {"centroid_x_m_0": 2e-5, "aspect_ratio_0": 1e-5, "velocity_x_m_s_0": 1e-4, "p_outlet_Pa": 5e-4}
+    for key, bound in bounds.items():
+        assert [float(r[key]) for r in b] == pytest.approx([float(r[key]) for r in a], rel=bound), key
+    assert RbcCase(short).scene["time"]["end_s"] == pytest.approx(STEPS * 1e-4)
+    assert RbcCase(short).finished() is not None
+
+
 def test_a_time_cut_short_is_set_aside_not_restarted_from(tmp_path):
     case = _smoke_case(tmp_path / "case")
     assert main(["run", str(case)]) == 0
