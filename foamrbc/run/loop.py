@@ -241,7 +241,7 @@ def extend(rbc: RbcCase, end_s: float) -> None:
     scene = rbc.scene
     if application(scene) != "rbcFoam":
         raise UsageError(f"--end-s {end_s:g}: scene '{scene['scene']}' is not an rbcFoam run (its solver is "
-                           f"{application(scene)}); only runs of red cells go on in time")
+                         f"{application(scene)}); only runs of red cells go on in time")
     times = [t for t, _ in rbc.times()]
     latest = max(times) if times else 0.0
     if not (math.isfinite(end_s) and end_s > latest):
@@ -251,7 +251,7 @@ def extend(rbc: RbcCase, end_s: float) -> None:
         if status is None or status.state != "finished" or status.reason != "end time reached":
             why = f"{status.state}: {status.reason}" if status else rbc.finished()
             raise UsageError(f"--end-s {end_s:g}: the run ended for another reason than its end time ({why}); "
-                               "a later end time would not take it further")
+                             "a later end time would not take it further")
         rbc.clear_finished()
         rbc.clear_status()
     rbc.set_end_time(end_s)
