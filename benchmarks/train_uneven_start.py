@@ -5,7 +5,7 @@
 The smoke train of tests/solver/test_periodic_train.py (a 2 um seed cell in a 3 um tube, mesh
 0.6 um) with two cells per 16 um period, started evenly (8 and 8 um apart, centroid to centroid),
 11 and 5 um apart and 13 and 3 um apart (``cells.offsets_um``). Each case is made and run in
-DIR/NAME (an existing finished case is read, not run again). Prints, per case: the gap between
+DIR/NAME (a finished case is read, an interrupted one resumed). Prints, per case: the gap between
 the two cells at the start, at the end of the start-up (0.03 s) and at the end, the two cells'
 speed ratio and L/D at the end, eta_app/mu at 0.03 s and at the end, the outer area's change, the
 remeshes and rbcFoam's wall time.
@@ -43,12 +43,10 @@ def scene(offsets: list[float] | None, end_s: float) -> dict:
 
 
 def run(case: Path, offsets: list[float] | None, end_s: float):
-    status = case / "postProcessing" / "rbcFoam" / "status"
-    if not (status.is_file() and "state finished;" in status.read_text()):
-        if not case.is_dir():
-            make_case(scene(offsets, end_s), case, progress=print)
-        if cli(["run", str(case)]) != 0:
-            raise SystemExit(f"{case}: rbcFoam did not finish (see {case}/log.rbcFoam)")
+    if not case.is_dir():
+        make_case(scene(offsets, end_s), case, progress=print)
+    if cli(["run", str(case)]) != 0:  # a finished case is only read
+        raise SystemExit(f"{case}: rbcFoam did not finish (see {case}/log.rbcFoam)")
     return load(case)
 
 

@@ -242,8 +242,8 @@ def extend(rbc: RbcCase, end_s: float) -> None:
     if application(scene) != "rbcFoam":
         raise UsageError(f"--end-s {end_s:g}: scene '{scene['scene']}' is not an rbcFoam run (its solver is "
                          f"{application(scene)}); only runs of red cells go on in time")
-    times = [t for t, _ in rbc.times()]
-    latest = max(times) if times else 0.0
+    times = rbc.times()
+    latest = times[-1][0] if times else 0.0
     if not (math.isfinite(end_s) and end_s > latest):
         raise UsageError(f"--end-s {end_s:g}: allowed is a time after the last written one, {latest:g} s")
     if rbc.finished() is not None:
