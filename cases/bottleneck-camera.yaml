@@ -30,3 +30,13 @@ time:
   # ~0.25 ms steps; a 20 nm local position error per step keeps it marching (6 remeshes to 1.1 s
   # instead of 10, docs/decisions/outer-iterations.md)
   position_tolerance_um: 0.02
+mesh:
+  # the ring of fluid cells around the membrane moves with it: the start-up's mesh then does not
+  # bias the settled shape (L/D within 0.3 % of a fresh mesh's) and needs no settled remesh;
+  # 6 remeshes to 1.1 s, none in the straight part, 18 % fewer outer iterations
+  # (docs/decisions/mesh-motion.md)
+  attached_layer: true
+quality:
+  # the settled remesh is there for the bias a sheared ring puts on the shape; with the ring
+  # attached there is none to remove
+  remesh_settled_above_deg: 0

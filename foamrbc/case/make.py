@@ -201,8 +201,8 @@ FREEZE_RIGID_TOLERANCE = {"species": 0.02, "flow": 2e-5}
 
 
 def _mesh_motion(scene: dict) -> str:
-    """membraneProperties' meshMotion entry: the standard ALE's far field, if the scene has one, and
-    the relaxation of bad faces (mesh.relax_above_deg), if on."""
+    """membraneProperties' meshMotion entry: the standard ALE's far field, if the scene has one, the
+    relaxation of bad faces (mesh.relax_above_deg) and the attached ring (mesh.attached_layer), if on."""
     entries = []
     far = layout.far_field(scene)
     if far is not None:
@@ -213,6 +213,9 @@ def _mesh_motion(scene: dict) -> str:
     if relax:
         entries.append("// faces above this non-orthogonality [deg] straightened (mesh.relax_above_deg)\n"
                        f"    relaxNonOrthogonalityAbove {relax:.15g};")
+    if scene["mesh"]["attached_layer"]:
+        entries.append("// the ring of fluid cells around each membrane moves with it (mesh.attached_layer)\n"
+                       "    attachedLayer yes;")
     if not entries:
         return ""
     return "meshMotion\n{\n    " + "\n    ".join(entries) + "\n}"

@@ -157,6 +157,11 @@ SCHEMA: dict[str, dict[str, Key]] = {
                                "than this (or skewed beyond 1) to straighten them, by a quasi-Newton "
                                "minimisation of the excess [deg]; 0: off (docs/decisions/mesh-motion.md)",
                                check=lambda v: v == 0 or 20 <= v < 90, allowed="0 (off) or 20 <= angle < 90"),
+        "attached_layer": Key(False, bool,
+                              "move the ring of fluid cells around each membrane (plasma and cytosol) with the "
+                              "membrane as if extruded from it, and smooth only beyond it: the ring turns and "
+                              "stretches with the membrane instead of shearing, which on the sheared ring biased "
+                              "the settled shape; serial runs only (docs/decisions/mesh-motion.md)"),
         "wedge_angle_deg": Key(5.0, (int, float), "wedge angle of the axisymmetric mesh [deg]",
                                check=lambda v: 0 < v <= 10, allowed="0 < angle <= 10"),
     },

@@ -24,6 +24,8 @@ from foamrbc.case import make_case
 from foamrbc.case.rbc_case import RbcCase
 from foamrbc.cli import main as cli
 from foamrbc.foam import build
+from foamrbc.mesh.measure import PolyMesh, read_points, read_polymesh
+from foamrbc.run.remesh import remesh
 from foamrbc.scene import load_scene, resolve
 
 pytestmark = [pytest.mark.openfoam, pytest.mark.build,
@@ -73,3 +75,129 @@ def test_the_start_up_does_not_fold_the_mesh_and_the_settled_shape_gets_a_fresh_
     assert angle[after].max() < angle[before][-1] - margin
     assert any(r["flow_frozen"] for r, a in zip(rows, after) if a)
     assert rows[-1]["time_s"] == pytest.approx(END_S, rel=1e-6)
+
+
+# -- the attached ring (mesh.attached_layer) ------------------------------------------------------
+
+#: The ring's start-up: the shape has settled by 0.12 s (L/D within 0.02 % from 0.1 s, measured)
+SETTLED_S = 0.15
+#: After a remesh of the settled cell the shape settles again on the fresh mesh within ~50 ms
+FRESH_S = 0.21
+
+
+def _meridian(points):
+    return np.c_[points[:, 0], np.hypot(points[:, 1], points[:, 2])]
+
+
+def _predicted_ring(reference: PolyMesh, current_points: np.ndarray):
+    """The ring's points as the attached layer claims to place them, computed here from the
+    files alone: each fluid point of a fluid cell touching a band, not on a wall or an end, keeps
+    its reference offset (along, across) from its foot on the nearest band surface segment of its
+    own side, in that segment's current frame; on the axis only its axial position (the point
+    slides along the axis). Returns {point: [candidate meridian positions]} (ties between segments
+    meeting at the foot give more than one)."""
+    mesh = reference
+    starts = np.r_[0, np.cumsum(mesh.face_sizes)]
+    faces = [mesh.face_points[starts[i]:starts[i + 1]] for i in range(len(mesh.face_sizes))]
+    zone = np.full(mesh.n_cells, -1)  # -1 plasma, k cytosol k, -2 membrane
+    for name, cells in mesh.cell_zones.items():
+        if name.startswith("membrane"):
+            zone[cells] = -2
+        elif name.startswith("cytosol"):
+            zone[cells] = int(name.split("_")[1])
+    membrane_cell = zone == -2
+    n_internal = len(mesh.neighbour)
+    membrane_point = np.zeros(len(mesh.points), bool)
+    cell_points = [set() for _ in range(mesh.n_cells)]
+    for f, pts in enumerate(faces):
+        cell_points[mesh.owner[f]].update(pts.tolist())
+        if f < n_internal:
+            cell_points[mesh.neighbour[f]].update(pts.tolist())
+    for c in np.flatnonzero(membrane_cell):
+        membrane_point[list(cell_points[c])] = True
+    excluded = np.zeros(len(mesh.points), bool)
+    for patch in mesh.patches.values():
+        if patch["type"] != "wedge":
+            for f in range(patch["startFace"], patch["startFace"] + patch["nFaces"]):
+                excluded[faces[f]] = True
+    m0 = _meridian(mesh.points)
+    segments = []  # (a, b, side)
+    for f in range(n_internal):
+        own, nei = mesh.owner[f], mesh.neighbour[f]
+        if membrane_cell[own] == membrane_cell[nei]:
+            continue
+        pts = faces[f]
+        a = pts[0]
+        others = [p for p in pts if np.linalg.norm(m0[p] - m0[a]) > 1e-15]
+        if others:
+            segments.append((a, others[0], zone[nei if membrane_cell[own] else own]))
+    side = {}
+    for c in range(mesh.n_cells):
+        if membrane_cell[c] or not membrane_point[list(cell_points[c])].any():
+            continue
+        for p in cell_points[c]:
+            if not membrane_point[p] and not excluded[p]:
+                side[p] = zone[c]
+    m = _meridian(current_points)
+    predicted = {}
+    for p, s in side.items():
+        found = []
+        for a, b, z in segments:
+            if z != s:
+                continue
+            ab = m0[b] - m0[a]
+            t = float(np.clip(np.dot(m0[p] - m0[a], ab) / np.dot(ab, ab), 0, 1))
+            o = m0[p] - m0[a] - t * ab
+            tangent = ab / np.linalg.norm(ab)
+            along, across = np.dot(o, tangent), np.dot(o, [-tangent[1], tangent[0]])
+            now = m[b] - m[a]
+            tn = now / np.linalg.norm(now)
+            placed = m[a] + t * now + along * tn + across * np.array([-tn[1], tn[0]])
+            if m0[p][1] == 0.0:
+                placed[1] = 0.0
+            found.append((np.dot(o, o), placed))
+        best = min(d for d, _ in found)
+        predicted[p] = [x for d, x in found if d <= best * (1 + 1e-9) + 1e-30]
+    return predicted
+
+
+def test_the_attached_ring_moves_with_the_membrane_and_the_settled_shape_needs_no_fresh_mesh(tmp_path):
+    # capillary-1's start-up with the ring attached and no settled remesh: the ring's points are
+    # where the membrane's segments put them; the start-up's mesh does not fold; and a fresh mesh
+    # of the settled cell barely changes its shape. With the plain smoothing the same comparison
+    # moved L/D by +2.6 % (0.6269 on the worn mesh, 0.6435 on the fresh one: the pressure's
+    # non-orthogonal correction on the sheared ring, docs/decisions/mesh-motion.md); fresh meshes
+    # of one shape scatter by 0.9 % among themselves, which sets the 1 % here
+    build(progress=lambda *_: None)
+    raw = load_scene("capillary-1")
+    base_dir = raw.pop("_base_dir", None)
+    raw["mesh"]["attached_layer"] = True
+    raw["quality"] = {**raw.get("quality", {}), "remesh_settled_above_deg": 0}
+    raw["time"].update({"end_s": SETTLED_S, "write_interval_s": SETTLED_S})
+    scene = resolve(raw, base_dir=base_dir)
+    case = tmp_path / "ring"
+    make_case(scene, case, progress=lambda *_: None)
+    assert "attachedLayer yes" in (case / "constant" / "membraneProperties").read_text()
+    assert cli(["run", str(case)]) == 0
+    rbc = RbcCase(case)
+    assert rbc.remesh_count() == 0
+    rows = rbc.steps()
+    assert max(r["max_non_orthogonality_deg"] for r in rows) < scene["quality"]["max_non_orthogonality_deg"]
+
+    settled = rbc.latest_time()
+    assert float(settled.name) == pytest.approx(SETTLED_S)
+    reference = read_polymesh(case / "constant" / "polyMesh")
+    current = read_points(settled / "polyMesh" / "points")
+    predicted = _predicted_ring(reference, current)
+    assert len(predicted) > 100
+    m = _meridian(current)
+    # the points are written to 15 significant digits (~1e-18 m here; measured up to 2e-17 m):
+    # 1e-15 m is round-off, a billionth of the smallest cell
+    worst = max(min(np.linalg.norm(m[p] - x) for x in xs) for p, xs in predicted.items())
+    assert worst < 1e-15
+
+    on_start_up_mesh = rows[-1]["aspect_ratio_0"]
+    remesh(case, rbc.scene, settled.name, "test: a fresh mesh of the settled cell")
+    assert cli(["run", str(case), "--end-s", str(FRESH_S)]) == 0
+    on_fresh_mesh = RbcCase(case).steps()[-1]["aspect_ratio_0"]
+    assert on_fresh_mesh == pytest.approx(on_start_up_mesh, rel=0.01)

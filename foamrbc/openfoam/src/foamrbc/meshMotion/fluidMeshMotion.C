@@ -150,12 +150,35 @@ Foam::fluidMeshMotion::fluidMeshMotion
     }
 
     {
+        bitSet excluded(onWall_);
+        excluded |= onEnds_;
+        excluded |= onFixed_;
+        const dictionary* motionDict = solid.dict().findDict("meshMotion");
+        if (motionDict && motionDict->getOrDefault<bool>("attachedLayer", false))
+        {
+            const word sides(motionDict->getOrDefault<word>("attachedLayerSides", "both"));
+            if (sides != "both" && sides != "plasma" && sides != "cytosol")
+            {
+                FatalIOErrorInFunction(*motionDict)
+                    << "membraneProperties: meshMotion.attachedLayerSides " << sides
+                    << ": allowed values are both, plasma, cytosol" << exit(FatalIOError);
+            }
+            layer_.reset
+            (
+                new membraneLayer
+                (
+                    mesh, solid, points0_, excluded,
+                    sides != "cytosol", sides != "plasma"
+                )
+            );
+        }
+
+        // the relaxation moves neither the membrane's points, the ring's
+        // nor the boundary's
         bitSet fixed(solid.isMembranePoint());
         fixed.resize(mesh.nPoints());
-        fixed |= onWall_;
-        fixed |= onEnds_;
-        fixed |= onFixed_;
-        const dictionary* motionDict = solid.dict().findDict("meshMotion");
+        fixed |= excluded;
+        if (layer_) fixed.set(layer_->points());
         const scalar above =
             motionDict
           ? motionDict->getOrDefault<scalar>("relaxNonOrthogonalityAbove", defaultRelaxAbove)
@@ -349,6 +372,7 @@ void Foam::fluidMeshMotion::heldMembraneCells
 ) const
 {
     cells = solid_.isMembraneCell().toc();
+    if (layer_) cells.append(layer_->cells());
     values.setSize(cells.size());
     values = Zero;
     forAll(cells, i)
@@ -358,6 +382,25 @@ void Foam::fluidMeshMotion::heldMembraneCells
         values[i] /= pts.size();
         values[i] -= offset;
     }
+}
+
+
+Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::prescribed
+(
+    const pointField& membranePositions
+) const
+{
+    tmp<pointField> tgiven(new pointField(membranePositions));
+    if (!layer_) return tgiven;
+    pointField& given = tgiven.ref();
+    const List<vector2D> ring(layer_->positions(membranePositions));
+    forAll(ring, i)
+    {
+        const label pointi = layer_->points()[i];
+        given[pointi] =
+            onWedge(pointi, ring[i].x(), onAxis_.test(pointi) ? 0 : max(ring[i].y(), 0));
+    }
+    return tgiven;
 }
 
 
@@ -393,7 +436,7 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::placement
     pointField& xNew = tnew.ref();
     forAll(xNew, pointi)
     {
-        if (isMembrane.test(pointi))
+        if (isMembrane.test(pointi) || (layer_ && layer_->isLayerPoint(pointi)))
         {
             xNew[pointi] = membranePositions[pointi];
             continue;
@@ -432,9 +475,11 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::smooth
     // The displacement (total, from the initial mesh, without the
     // translation), smoothed on the current mesh with the membrane cells
     // held at their material displacement
+    const tmp<pointField> tgiven(prescribed(membranePositions));
+    const pointField& given = tgiven();
     labelList heldCells;
     vectorField heldValues;
-    heldMembraneCells(membranePositions, vector(s, 0, 0), heldCells, heldValues);
+    heldMembraneCells(given, vector(s, 0, 0), heldCells, heldValues);
 
     // The Laplacian's non-orthogonal correction is explicit: solved once, it
     // takes the previous step's displacement, a lag that feeds back from step
@@ -486,7 +531,7 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::smooth
     }
     return placement
     (
-        membranePositions,
+        given,
         s,
         volPointInterpolation::New(mesh_).interpolate(displacement_)().primitiveField()
     );

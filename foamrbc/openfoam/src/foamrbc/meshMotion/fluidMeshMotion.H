@@ -42,6 +42,10 @@ Description
     mesh.far_field_margin_um) get a diffusivity farFieldSoftening times the
     uniform one, so they take the axial stretch and compression of the lab
     frame and the unstructured region around the cells moves with them.
+        meshMotion { attachedLayer yes; }
+    (mesh.attached_layer; default no) moves the ring of fluid cells around
+    each band with the membrane as if extruded from it (membraneLayer) and
+    holds them in the smoothing like the membrane's cells.
         meshMotion { relaxNonOrthogonalityAbove 45; }
     (mesh.relax_above_deg; 0 or absent: off) straightens the faces above
     that angle after the smoothing (orthogonalRelaxation). The fluid points
@@ -59,6 +63,7 @@ Description
 #include "membraneSolid.H"
 #include "redCellMeasures.H"
 #include "orthogonalRelaxation.H"
+#include "membraneLayer.H"
 #include "runTimeSelectionTables.H"
 
 namespace Foam
@@ -123,6 +128,14 @@ protected:
     autoPtr<orthogonalRelaxation> relaxation_;
     static constexpr scalar defaultRelaxAbove = 0;
 
+    //- The ring of fluid cells moved with the membrane as if extruded from
+    //  it (meshMotion.attachedLayer; empty: off)
+    autoPtr<membraneLayer> layer_;
+
+    //- The given membrane positions with the ring's points placed on them
+    //  (the positions the smoothing holds fixed)
+    tmp<pointField> prescribed(const pointField& membranePositions) const;
+
     //- Whether the current mesh carries the relaxation's corrections (from
     //  the first relaxed step of a run on)
     bool carriesRelaxation_ = false;
@@ -160,8 +173,9 @@ protected:
     //  farFieldSoftening/(R_max^2 + h^2) in the far field
     tmp<volScalarField> referenceDiffusivity() const;
 
-    //- The membrane cells and the displacement they are held at: the mean
-    //  over each cell's points of (membrane position - initial point) - offset
+    //- The membrane cells (and the attached ring's) and the displacement
+    //  they are held at: the mean over each cell's points of (prescribed
+    //  position - initial point) - offset
     void heldMembraneCells
     (
         const pointField& membranePositions,
