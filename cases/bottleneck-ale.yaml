@@ -29,6 +29,10 @@ mesh:
   # moves with it (docs/decisions/mesh-motion.md)
   far_field_margin_um: 9.0
   far_field_axial_size_um: 1.4
+  # the same motion as bottleneck-camera's: the ring of fluid cells around the membrane moves with
+  # it, so neither method's start-up mesh biases the settled shape; the two then agree within
+  # 0.13 % in position and 0.31 % in L/D (docs/validation/transits.md)
+  attached_layer: true
 quality:
   # the seed's standard ALE has no remeshing: the run stops where its mesh fails (that is the result)
   remesh: false
