@@ -31,7 +31,7 @@ mesh:
   far_field_axial_size_um: 1.4
   # the same motion as bottleneck-camera's: the ring of fluid cells around the membrane moves with
   # it, so neither method's start-up mesh biases the settled shape; the two then agree within
-  # 0.13 % in position and 0.31 % in L/D (docs/validation/transits.md)
+  # 0.13 % in position and 0.31 % in L/D to where this one stops (docs/validation/transits.md)
   attached_layer: true
 quality:
   # the seed's standard ALE has no remeshing: the run stops where its mesh fails (that is the result)
