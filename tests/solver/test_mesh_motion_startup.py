@@ -79,7 +79,7 @@ def test_the_start_up_does_not_fold_the_mesh_and_the_settled_shape_gets_a_fresh_
 
 # -- the attached ring (mesh.attached_layer) ------------------------------------------------------
 
-#: The ring's start-up: the shape has settled by 0.12 s (L/D within 0.02 % from 0.1 s, measured)
+#: The ring's start-up: the shape has settled by 0.12 s (L/D within 0.03 % from 0.1 s, measured)
 SETTLED_S = 0.15
 #: After a remesh of the settled cell the shape settles again on the fresh mesh within ~50 ms
 FRESH_S = 0.21
