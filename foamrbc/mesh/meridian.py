@@ -791,8 +791,7 @@ def _twice_areas(points: np.ndarray, block: np.ndarray) -> np.ndarray:
 
 
 def _signed_area(p: np.ndarray) -> float:
-    x, y = p[:, 0], p[:, 1]
-    return 0.5 * float(np.dot(x, np.roll(y, -1)) - np.dot(np.roll(x, -1), y))
+    return 0.5 * float(_twice_areas(p, np.arange(len(p))[None, :])[0])
 
 
 def _by_size(faces):

@@ -1,12 +1,8 @@
 #include "membraneLayer.H"
+#include "fluidMeshMotion.H"
 
 namespace
 {
-    Foam::vector2D meridianOf(const Foam::point& p)
-    {
-        return Foam::vector2D(p.x(), Foam::sqrt(Foam::sqr(p.y()) + Foam::sqr(p.z())));
-    }
-
     // unit normal of a meridian segment's tangent, turned +90 degrees
     Foam::vector2D across(const Foam::vector2D& t)
     {
@@ -58,7 +54,7 @@ Foam::membraneLayer::membraneLayer
         label b = -1;
         for (const label p : f)
         {
-            if (mag(meridianOf(points0[p]) - meridianOf(points0[a])) > tol)
+            if (mag(fluidMeshMotion::meridian(points0[p]) - fluidMeshMotion::meridian(points0[a])) > tol)
             {
                 b = p;
                 break;
@@ -106,13 +102,13 @@ Foam::membraneLayer::membraneLayer
     offset_.setSize(points_.size(), vector2D::zero);
     forAll(points_, i)
     {
-        const vector2D P(meridianOf(points0[points_[i]]));
+        const vector2D P(fluidMeshMotion::meridian(points0[points_[i]]));
         scalar best = GREAT;
         forAll(segA, s)
         {
             if (segZone[s] != pointZone[points_[i]]) continue;
-            const vector2D A(meridianOf(points0[segA[s]]));
-            const vector2D AB(meridianOf(points0[segB[s]]) - A);
+            const vector2D A(fluidMeshMotion::meridian(points0[segA[s]]));
+            const vector2D AB(fluidMeshMotion::meridian(points0[segB[s]]) - A);
             const scalar t = min(max(((P - A) & AB)/magSqr(AB), 0.0), 1.0);
             const scalar d = magSqr(P - A - t*AB);
             if (d < best)
@@ -146,8 +142,8 @@ Foam::List<Foam::vector2D> Foam::membraneLayer::positions
     List<vector2D> x(points_.size());
     forAll(points_, i)
     {
-        const vector2D A(meridianOf(membranePositions[segmentA_[i]]));
-        const vector2D AB(meridianOf(membranePositions[segmentB_[i]]) - A);
+        const vector2D A(fluidMeshMotion::meridian(membranePositions[segmentA_[i]]));
+        const vector2D AB(fluidMeshMotion::meridian(membranePositions[segmentB_[i]]) - A);
         const vector2D T(AB/max(mag(AB), VSMALL));
         x[i] = A + fraction_[i]*AB + offset_[i].x()*T + offset_[i].y()*across(T);
     }
