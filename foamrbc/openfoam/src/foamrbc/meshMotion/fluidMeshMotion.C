@@ -68,6 +68,8 @@ Foam::fluidMeshMotion::fluidMeshMotion
     fixedPatches_(readFixedPatches(mesh, solid.dict())),
     onFixed_(mesh.nPoints()),
     farField_(readFarField(solid.dict())),
+    referenceMesh_(readReferenceMesh(mesh, readSmoothing(solid.dict()))),
+    incremental_(readSmoothing(solid.dict()) == "incremental"),
     displacement_
     (
         IOobject
@@ -78,7 +80,7 @@ Foam::fluidMeshMotion::fluidMeshMotion
             IOobject::NO_READ,
             IOobject::NO_WRITE
         ),
-        mesh,
+        smoothingMesh(),
         dimensionedVector(dimLength, Zero),
         [&]()
         {
@@ -227,6 +229,73 @@ Foam::labelList Foam::fluidMeshMotion::readFixedPatches
 }
 
 
+Foam::word Foam::fluidMeshMotion::readSmoothing(const dictionary& dict)
+{
+    const dictionary* motionDict = dict.findDict("meshMotion");
+    const word smoothing
+    (
+        motionDict ? motionDict->getOrDefault<word>("smoothing", "total") : "total"
+    );
+    if (smoothing != "total" && smoothing != "reference" && smoothing != "incremental")
+    {
+        FatalIOErrorInFunction(*motionDict)
+            << "membraneProperties: meshMotion.smoothing " << smoothing
+            << ": allowed values are total, reference, incremental" << exit(FatalIOError);
+    }
+    return smoothing;
+}
+
+
+Foam::autoPtr<Foam::fvMesh> Foam::fluidMeshMotion::readReferenceMesh
+(
+    const fvMesh& mesh,
+    const word& smoothing
+)
+{
+    if (smoothing != "reference") return nullptr;
+    // The reference mesh as the case holds it (constant/polyMesh, read if
+    // present, which also reads the case's fvSchemes and fvSolution), not
+    // registered with the run's Time: it shares the default region's name
+    autoPtr<fvMesh> reference
+    (
+        new fvMesh
+        (
+            IOobject
+            (
+                polyMesh::defaultRegion,
+                mesh.time().constant(),
+                mesh.time(),
+                IOobject::READ_IF_PRESENT,
+                IOobject::NO_WRITE,
+                false
+            ),
+            pointField(membraneSolid::initialPoints(mesh)),
+            faceList(mesh.faces()),
+            labelList(mesh.faceOwner()),
+            labelList(mesh.faceNeighbour())
+        )
+    );
+    // its patches as the run's (the boundary file read with it has no
+    // finite-volume patches yet)
+    reference->removeFvBoundary();
+    List<polyPatch*> patches(mesh.boundaryMesh().size());
+    forAll(patches, patchi)
+    {
+        patches[patchi] = mesh.boundaryMesh()[patchi].clone(reference->boundaryMesh()).ptr();
+    }
+    reference->addFvPatches(patches);
+    if (reference->nCells() != mesh.nCells() || reference->nPoints() != mesh.nPoints())
+    {
+        FatalErrorInFunction
+            << "constant/polyMesh has " << reference->nCells() << " cells and "
+            << reference->nPoints() << " points, the run's mesh " << mesh.nCells()
+            << " and " << mesh.nPoints() << exit(FatalError);
+    }
+    Info<< "fluidMeshMotion: the smoothing is assembled on the reference mesh" << endl;
+    return reference;
+}
+
+
 Foam::scalarList Foam::fluidMeshMotion::readFarField(const dictionary& dict)
 {
     const dictionary* motionDict = dict.findDict("meshMotion");
@@ -330,14 +399,14 @@ Foam::tmp<Foam::volScalarField> Foam::fluidMeshMotion::referenceDiffusivity() co
     (
         new volScalarField
         (
-            IOobject("meshDiffusivity", mesh_.time().timeName(), mesh_),
-            mesh_,
+            IOobject("meshDiffusivity", mesh_.time().timeName(), smoothingMesh()),
+            smoothingMesh(),
             dimensionedScalar("one", dimless, 1.0),
             "zeroGradient"
         )
     );
     volScalarField& diffusivity = tdiffusivity.ref();
-    const scalar h = Foam::cbrt(gMin(mesh_.V()));
+    const scalar h = Foam::cbrt(gMin(smoothingMesh().V()));
     // beyond the capillary's largest radius from the membrane the
     // diffusivity is uniform: there the standard ALE's mesh stretches
     // behind the cells and compresses ahead of them evenly along the
@@ -489,7 +558,7 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::smooth
     // the current mesh and the membrane alone
     // (each corrector's linear solve only to relTol 0.01: the correctors'
     // own convergence, ~0.5 per corrector, sets the accuracy)
-    const scalar h = Foam::cbrt(gMin(mesh_.V()));
+    const scalar h = Foam::cbrt(gMin(smoothingMesh().V()));
     dictionary solverControls(mesh_.solverDict("cellDisplacement"));
     solverControls.set("relTol", 0.01);
     label corrector = 0;
@@ -533,7 +602,7 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::smooth
     (
         given,
         s,
-        volPointInterpolation::New(mesh_).interpolate(displacement_)().primitiveField()
+        volPointInterpolation::New(smoothingMesh()).interpolate(displacement_)().primitiveField()
     );
 }
 
@@ -552,7 +621,7 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
     // the current one), not from the smoothing's own placement, which is
     // assembled on the relaxed mesh and drifts further from a good mesh at
     // every step (docs/decisions/mesh-motion.md)
-    const bool carry = relaxation_->active() && carriesRelaxation_;
+    const bool carry = incremental_ || (relaxation_->active() && carriesRelaxation_);
     pointField previousPlacement;
     if (carry)
     {
@@ -563,7 +632,7 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
     // variable-diffusivity solve
     const scalar s = translation(membranePositions);
     tmp<pointField> tnew(smooth(membranePositions, s));
-    if (!relaxation_->active()) return tnew;
+    if (!carry && !relaxation_->active()) return tnew;
 
     pointField& xNew = tnew.ref();
     if (carry)
