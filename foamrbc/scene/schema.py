@@ -163,13 +163,12 @@ SCHEMA: dict[str, dict[str, Key]] = {
                               "stretches with the membrane instead of shearing, which on the sheared ring biased "
                               "the settled shape; serial runs only (docs/decisions/mesh-motion.md)"),
         "smoothing": Key("total", str,
-                         "what the fluid points' smoothing (a Laplacian of their displacement) places: 'total', "
-                         "the displacement from the mesh as made, assembled on the mesh of the step before; "
-                         "'reference', the same assembled on the mesh as made (the fluid mesh a function of the "
-                         "membrane alone); 'incremental', the mesh of the step before moved by the smoothing's "
-                         "change over the move (a membrane at rest leaves it where it is) "
+                         "what the fluid points' smoothing (a Laplacian of their displacement, assembled on "
+                         "the current mesh) places: 'total', the displacement from the mesh as made; "
+                         "'incremental', the current mesh moved by the smoothing's change over the move, so "
+                         "that a membrane at rest leaves the fluid mesh where it is "
                          "(docs/decisions/mesh-motion.md)",
-                         choices=("total", "reference", "incremental")),
+                         choices=("total", "incremental")),
         "wedge_angle_deg": Key(5.0, (int, float), "wedge angle of the axisymmetric mesh [deg]",
                                check=lambda v: 0 < v <= 10, allowed="0 < angle <= 10"),
     },

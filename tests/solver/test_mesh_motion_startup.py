@@ -81,12 +81,29 @@ def test_the_start_up_does_not_fold_the_mesh_and_the_settled_shape_gets_a_fresh_
 
 #: The ring's start-up: the shape has settled by 0.12 s (L/D within 0.03 % from 0.1 s, measured)
 SETTLED_S = 0.15
+#: A written time after that, with the cell at rest in the camera's frame between the two
+AT_REST_S = 0.2
 #: After a remesh of the settled cell the shape settles again on the fresh mesh within ~50 ms
-FRESH_S = 0.21
+FRESH_S = 0.26
 
 
 def _meridian(points):
     return np.c_[points[:, 0], np.hypot(points[:, 1], points[:, 2])]
+
+
+def _membrane_points(mesh: PolyMesh) -> np.ndarray:
+    """Whether each point is a point of a membrane cell."""
+    starts = np.r_[0, np.cumsum(mesh.face_sizes)]
+    membrane_cell = np.zeros(mesh.n_cells, bool)
+    for name, cells in mesh.cell_zones.items():
+        if name.startswith("membrane"):
+            membrane_cell[cells] = True
+    on_membrane = np.zeros(len(mesh.points), bool)
+    for f in range(len(mesh.face_sizes)):
+        cells = [mesh.owner[f]] + ([mesh.neighbour[f]] if f < len(mesh.neighbour) else [])
+        if membrane_cell[cells].any():
+            on_membrane[mesh.face_points[starts[f]:starts[f + 1]]] = True
+    return on_membrane
 
 
 def _predicted_ring(reference: PolyMesh, current_points: np.ndarray):
@@ -107,14 +124,12 @@ def _predicted_ring(reference: PolyMesh, current_points: np.ndarray):
             zone[cells] = int(name.split("_")[1])
     membrane_cell = zone == -2
     n_internal = len(mesh.neighbour)
-    membrane_point = np.zeros(len(mesh.points), bool)
+    membrane_point = _membrane_points(mesh)
     cell_points = [set() for _ in range(mesh.n_cells)]
     for f, pts in enumerate(faces):
         cell_points[mesh.owner[f]].update(pts.tolist())
         if f < n_internal:
             cell_points[mesh.neighbour[f]].update(pts.tolist())
-    for c in np.flatnonzero(membrane_cell):
-        membrane_point[list(cell_points[c])] = True
     excluded = np.zeros(len(mesh.points), bool)
     for patch in mesh.patches.values():
         if patch["type"] != "wedge":
@@ -162,22 +177,24 @@ def _predicted_ring(reference: PolyMesh, current_points: np.ndarray):
 
 
 def test_the_attached_ring_moves_with_the_membrane_and_the_settled_shape_needs_no_fresh_mesh(tmp_path):
-    # capillary-1's start-up with the ring attached and no settled remesh: the ring's points are
-    # where the membrane's segments put them; the start-up's mesh does not fold; and a fresh mesh
-    # of the settled cell barely changes its shape. With the plain smoothing the same comparison
-    # moved L/D by +2.6 % (0.6269 on the worn mesh, 0.6435 on the fresh one: the pressure's
-    # non-orthogonal correction on the sheared ring, docs/decisions/mesh-motion.md); fresh meshes
-    # of one shape scatter by 0.9 % among themselves, which sets the 1 % here
+    # capillary-1's start-up with the ring attached, the incremental smoothing and no settled
+    # remesh: the ring's points are where the membrane's segments put them; the start-up's mesh
+    # does not fold; a cell at rest leaves the fluid mesh at rest; and a fresh mesh of the settled
+    # cell barely changes its shape. With the plain smoothing the same comparison moved L/D by
+    # +2.6 % (0.6269 on the worn mesh, 0.6435 on the fresh one: the pressure's non-orthogonal
+    # correction on the sheared ring, docs/decisions/mesh-motion.md); fresh meshes of one shape
+    # scatter by 0.9 % among themselves, which sets the 1 % here
     build(progress=lambda *_: None)
     raw = load_scene("capillary-1")
     base_dir = raw.pop("_base_dir", None)
-    raw["mesh"]["attached_layer"] = True
+    raw["mesh"] = {**raw.get("mesh", {}), "attached_layer": True, "smoothing": "incremental"}
     raw["quality"] = {**raw.get("quality", {}), "remesh_settled_above_deg": 0}
-    raw["time"].update({"end_s": SETTLED_S, "write_interval_s": SETTLED_S})
+    raw["time"].update({"end_s": AT_REST_S, "write_interval_s": SETTLED_S / 3})
     scene = resolve(raw, base_dir=base_dir)
     case = tmp_path / "ring"
     make_case(scene, case, progress=lambda *_: None)
-    assert "attachedLayer yes" in (case / "constant" / "membraneProperties").read_text()
+    motion = (case / "constant" / "membraneProperties").read_text()
+    assert "attachedLayer yes" in motion and "smoothing incremental" in motion
     assert cli(["run", str(case)]) == 0
     rbc = RbcCase(case)
     assert rbc.remesh_count() == 0
@@ -185,7 +202,7 @@ def test_the_attached_ring_moves_with_the_membrane_and_the_settled_shape_needs_n
     assert max(r["max_non_orthogonality_deg"] for r in rows) < scene["quality"]["max_non_orthogonality_deg"]
 
     settled = rbc.latest_time()
-    assert float(settled.name) == pytest.approx(SETTLED_S)
+    assert float(settled.name) == pytest.approx(AT_REST_S)
     reference = read_polymesh(case / "constant" / "polyMesh")
     current = read_points(settled / "polyMesh" / "points")
     predicted = _predicted_ring(reference, current)
@@ -195,6 +212,22 @@ def test_the_attached_ring_moves_with_the_membrane_and_the_settled_shape_needs_n
     # 1e-15 m is round-off, a billionth of the smallest cell
     worst = max(min(np.linalg.norm(m[p] - x) for x in xs) for p, xs in predicted.items())
     assert worst < 1e-15
+
+    # At rest in the camera's frame (the flow frozen, a full step every 20) the fluid points move,
+    # the camera's shift taken out, no further than the membrane's: the smoothing's change of
+    # placement is a Laplacian's response to its held cells' move, bounded by it (measured 1.00
+    # times the membrane's largest move from 0.15 to 0.2 s). The total placement, assembled on
+    # the mesh it produced, moved them 7.9 times as far at the same times, and 107 times by
+    # 0.45 s: the alternation that remeshed capillary-1's straight part
+    def frame_points(time_dir):
+        row = min(rows, key=lambda r: abs(r["time_s"] - float(time_dir.name)))
+        points = read_points(time_dir / "polyMesh" / "points")
+        points[:, 0] -= row["camera_shift_m"]
+        return points
+    before = frame_points(next(d for t, d in rbc.times() if t == pytest.approx(SETTLED_S)))
+    moved = np.linalg.norm(frame_points(settled) - before, axis=1)
+    on_membrane = _membrane_points(reference)
+    assert moved[~on_membrane].max() <= 1.5 * moved[on_membrane].max()
 
     on_start_up_mesh = rows[-1]["aspect_ratio_0"]
     remesh(case, rbc.scene, settled.name, "test: a fresh mesh of the settled cell")

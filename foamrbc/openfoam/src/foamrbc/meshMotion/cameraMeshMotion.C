@@ -187,7 +187,7 @@ void Foam::cameraMeshMotion::setWallDisplacement(scalar s)
     const faceList& faces = mesh_.faces();
     for (const label patchi : wallPatches_)
     {
-        const vectorField& Cf = displacement_.mesh().boundary()[patchi].Cf();
+        const vectorField& Cf = mesh_.boundary()[patchi].Cf();
         const label start = mesh_.boundary()[patchi].patch().start();
         vectorField values(Cf.size(), Zero);
         forAll(Cf, facei)

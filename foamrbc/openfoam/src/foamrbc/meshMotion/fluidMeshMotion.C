@@ -68,8 +68,7 @@ Foam::fluidMeshMotion::fluidMeshMotion
     fixedPatches_(readFixedPatches(mesh, solid.dict())),
     onFixed_(mesh.nPoints()),
     farField_(readFarField(solid.dict())),
-    referenceMesh_(readReferenceMesh(mesh, readSmoothing(solid.dict()))),
-    incremental_(readSmoothing(solid.dict()) == "incremental"),
+    incremental_(readIncremental(solid.dict())),
     displacement_
     (
         IOobject
@@ -80,7 +79,7 @@ Foam::fluidMeshMotion::fluidMeshMotion
             IOobject::NO_READ,
             IOobject::NO_WRITE
         ),
-        smoothingMesh(),
+        mesh,
         dimensionedVector(dimLength, Zero),
         [&]()
         {
@@ -229,70 +228,24 @@ Foam::labelList Foam::fluidMeshMotion::readFixedPatches
 }
 
 
-Foam::word Foam::fluidMeshMotion::readSmoothing(const dictionary& dict)
+bool Foam::fluidMeshMotion::readIncremental(const dictionary& dict)
 {
     const dictionary* motionDict = dict.findDict("meshMotion");
     const word smoothing
     (
         motionDict ? motionDict->getOrDefault<word>("smoothing", "total") : "total"
     );
-    if (smoothing != "total" && smoothing != "reference" && smoothing != "incremental")
+    if (smoothing != "total" && smoothing != "incremental")
     {
         FatalIOErrorInFunction(*motionDict)
             << "membraneProperties: meshMotion.smoothing " << smoothing
-            << ": allowed values are total, reference, incremental" << exit(FatalIOError);
+            << ": allowed values are total, incremental" << exit(FatalIOError);
     }
-    return smoothing;
-}
-
-
-Foam::autoPtr<Foam::fvMesh> Foam::fluidMeshMotion::readReferenceMesh
-(
-    const fvMesh& mesh,
-    const word& smoothing
-)
-{
-    if (smoothing != "reference") return nullptr;
-    // The reference mesh as the case holds it (constant/polyMesh, read if
-    // present, which also reads the case's fvSchemes and fvSolution), not
-    // registered with the run's Time: it shares the default region's name
-    autoPtr<fvMesh> reference
-    (
-        new fvMesh
-        (
-            IOobject
-            (
-                polyMesh::defaultRegion,
-                mesh.time().constant(),
-                mesh.time(),
-                IOobject::READ_IF_PRESENT,
-                IOobject::NO_WRITE,
-                false
-            ),
-            pointField(membraneSolid::initialPoints(mesh)),
-            faceList(mesh.faces()),
-            labelList(mesh.faceOwner()),
-            labelList(mesh.faceNeighbour())
-        )
-    );
-    // its patches as the run's (the boundary file read with it has no
-    // finite-volume patches yet)
-    reference->removeFvBoundary();
-    List<polyPatch*> patches(mesh.boundaryMesh().size());
-    forAll(patches, patchi)
+    if (smoothing == "incremental")
     {
-        patches[patchi] = mesh.boundaryMesh()[patchi].clone(reference->boundaryMesh()).ptr();
+        Info<< "fluidMeshMotion: the fluid points move by the smoothing's change" << endl;
     }
-    reference->addFvPatches(patches);
-    if (reference->nCells() != mesh.nCells() || reference->nPoints() != mesh.nPoints())
-    {
-        FatalErrorInFunction
-            << "constant/polyMesh has " << reference->nCells() << " cells and "
-            << reference->nPoints() << " points, the run's mesh " << mesh.nCells()
-            << " and " << mesh.nPoints() << exit(FatalError);
-    }
-    Info<< "fluidMeshMotion: the smoothing is assembled on the reference mesh" << endl;
-    return reference;
+    return smoothing == "incremental";
 }
 
 
@@ -399,14 +352,14 @@ Foam::tmp<Foam::volScalarField> Foam::fluidMeshMotion::referenceDiffusivity() co
     (
         new volScalarField
         (
-            IOobject("meshDiffusivity", mesh_.time().timeName(), smoothingMesh()),
-            smoothingMesh(),
+            IOobject("meshDiffusivity", mesh_.time().timeName(), mesh_),
+            mesh_,
             dimensionedScalar("one", dimless, 1.0),
             "zeroGradient"
         )
     );
     volScalarField& diffusivity = tdiffusivity.ref();
-    const scalar h = Foam::cbrt(gMin(smoothingMesh().V()));
+    const scalar h = Foam::cbrt(gMin(mesh_.V()));
     // beyond the capillary's largest radius from the membrane the
     // diffusivity is uniform: there the standard ALE's mesh stretches
     // behind the cells and compresses ahead of them evenly along the
@@ -558,7 +511,7 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::smooth
     // the current mesh and the membrane alone
     // (each corrector's linear solve only to relTol 0.01: the correctors'
     // own convergence, ~0.5 per corrector, sets the accuracy)
-    const scalar h = Foam::cbrt(gMin(smoothingMesh().V()));
+    const scalar h = Foam::cbrt(gMin(mesh_.V()));
     dictionary solverControls(mesh_.solverDict("cellDisplacement"));
     solverControls.set("relTol", 0.01);
     label corrector = 0;
@@ -602,7 +555,7 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::smooth
     (
         given,
         s,
-        volPointInterpolation::New(smoothingMesh()).interpolate(displacement_)().primitiveField()
+        volPointInterpolation::New(mesh_).interpolate(displacement_)().primitiveField()
     );
 }
 
@@ -614,13 +567,15 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
 {
     const bitSet& isMembrane = solid_.isMembranePoint();
 
-    // With the relaxation the fluid points carry its corrections from step
-    // to step: the relaxation starts from the current (relaxed) mesh moved by
-    // what the smoothing, on that mesh, makes of the membrane's move over
-    // the step (its placement for the new membrane less its placement for
-    // the current one), not from the smoothing's own placement, which is
-    // assembled on the relaxed mesh and drifts further from a good mesh at
-    // every step (docs/decisions/mesh-motion.md)
+    // Incremental (and with the relaxation) the fluid points carry their
+    // history from step to step: the current mesh moves by what the
+    // smoothing, on that mesh, makes of the membrane's move (its placement
+    // for the new membrane less its placement for the current one), so a
+    // membrane at rest leaves it where it is. The smoothing's own placement
+    // of the total displacement is assembled on the mesh it produced: next to
+    // the attached ring in capillary-1's rim it alternated from one step to
+    // the next with a growing amplitude, and with the relaxation it drifted
+    // further from a good mesh at every step (docs/decisions/mesh-motion.md)
     const bool carry = incremental_ || (relaxation_->active() && carriesRelaxation_);
     pointField previousPlacement;
     if (carry)
@@ -645,7 +600,9 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
         const pointField& current = mesh_.points();
         forAll(xNew, pointi)
         {
+            // the membrane's, the ring's and pinned points are where the placement put them
             if (isMembrane.test(pointi) || onFixed_.test(pointi)) continue;
+            if (layer_ && layer_->isLayerPoint(pointi)) continue;
             const vector2D raw(meridian(xNew[pointi]));
             const vector2D c(meridian(current[pointi]));
             const vector2D change(raw - meridian(previousPlacement[pointi]));

@@ -46,15 +46,14 @@ Description
     (mesh.attached_layer; default no) moves the ring of fluid cells around
     each band with the membrane as if extruded from it (membraneLayer) and
     holds them in the smoothing like the membrane's cells.
-        meshMotion { smoothing total; }
+        meshMotion { smoothing incremental; }
     (mesh.smoothing; default total) what the smoothing places: `total`, the
-    displacement from the initial mesh, assembled on the current mesh;
-    `reference`, the same assembled on the reference mesh (constant/polyMesh:
-    the fluid mesh is then a function of the membrane and the frame's
-    translation alone); `incremental`, the current mesh moved by the
-    smoothing's change of placement over the move (its placement for the new
-    membrane less its placement for the current one, both on the current
-    mesh): a membrane that does not move leaves the fluid mesh where it is.
+    displacement from the initial mesh; `incremental`, the current mesh
+    moved by the smoothing's change of placement over the move (its
+    placement for the new membrane less its placement for the current one,
+    both assembled on the current mesh): a membrane at rest then leaves the
+    fluid mesh where it is, where the total placement, assembled on the mesh
+    it produced, fed that mesh back into itself.
         meshMotion { relaxNonOrthogonalityAbove 45; }
     (mesh.relax_above_deg; 0 or absent: off) straightens the faces above
     that angle after the smoothing (orthogonalRelaxation). The fluid points
@@ -117,17 +116,13 @@ protected:
     //  this fraction of the far field's, its unstructured cells keep their
     //  shape while the columns ahead of and behind the cells stretch ×30
     static constexpr scalar farFieldSoftening = 1e-3;
-    //- The reference mesh the smoothing is assembled on
-    //  (meshMotion.smoothing reference; empty: the current mesh)
-    autoPtr<fvMesh> referenceMesh_;
-    //- The mesh the smoothing's Laplacian is assembled on
-    const fvMesh& smoothingMesh() const
-    {
-        return referenceMesh_ ? *referenceMesh_ : mesh_;
-    }
+
+    //- Whether the fluid points move by the smoothing's change over the move
+    //  (meshMotion.smoothing incremental)
+    bool incremental_;
 
     //- The smoothed displacement from the initial mesh, without the
-    //  translation (cell values, on smoothingMesh())
+    //  translation (cell values)
     volVectorField displacement_;
 
     //- Non-orthogonal correctors of the displacement solve: at most this
@@ -181,14 +176,8 @@ protected:
     //- Patch indices named by meshMotion.fixedPatches (empty without it)
     static labelList readFixedPatches(const fvMesh& mesh, const dictionary& dict);
 
-    //- meshMotion.smoothing (total, reference or incremental), checked
-    static word readSmoothing(const dictionary& dict);
-    //- The reference mesh read from constant/ for smoothing `reference`,
-    //  empty otherwise
-    static autoPtr<fvMesh> readReferenceMesh(const fvMesh& mesh, const word& smoothing);
-    //- Whether the fluid points move by the smoothing's change over the move
-    //  (meshMotion.smoothing incremental)
-    bool incremental_;
+    //- Whether meshMotion.smoothing is incremental (total: not), checked
+    static bool readIncremental(const dictionary& dict);
     //- meshMotion.farField (xa xb), checked (empty without it)
     static scalarList readFarField(const dictionary& dict);
 
