@@ -32,10 +32,12 @@ time:
   position_tolerance_um: 0.02
 mesh:
   # the ring of fluid cells around the membrane moves with it: the start-up's mesh then does not
-  # bias the settled shape (L/D within 0.3 % of a fresh mesh's) and needs no settled remesh;
-  # 6 remeshes to 1.1 s, none in the straight part, 18 % fewer outer iterations
-  # (docs/decisions/mesh-motion.md)
+  # bias the settled shape (L/D within 0.3 % of a fresh mesh's) and needs no settled remesh; the
+  # fluid points move by the smoothing's change over each move, so a cell at rest leaves the mesh
+  # at rest: 9 remeshes over the whole transit (12 with the total placement), none in a straight
+  # part (docs/decisions/mesh-motion.md)
   attached_layer: true
+  smoothing: incremental
 quality:
   # the settled remesh is there for the bias a sheared ring puts on the shape; with the ring
   # attached there is none to remove
