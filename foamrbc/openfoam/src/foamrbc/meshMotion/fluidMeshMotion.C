@@ -601,8 +601,14 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
         forAll(xNew, pointi)
         {
             // the membrane's, the ring's and pinned points are where the placement put them
-            if (isMembrane.test(pointi) || onFixed_.test(pointi)) continue;
-            if (layer_ && layer_->isLayerPoint(pointi)) continue;
+            if
+            (
+                isMembrane.test(pointi) || onFixed_.test(pointi)
+             || (layer_ && layer_->isLayerPoint(pointi))
+            )
+            {
+                continue;
+            }
             const vector2D raw(meridian(xNew[pointi]));
             const vector2D c(meridian(current[pointi]));
             const vector2D change(raw - meridian(previousPlacement[pointi]));

@@ -57,10 +57,9 @@ Description
         meshMotion { relaxNonOrthogonalityAbove 45; }
     (mesh.relax_above_deg; 0 or absent: off) straightens the faces above
     that angle after the smoothing (orthogonalRelaxation). The fluid points
-    then carry its corrections: each step the smoothing is solved for the
-    current membrane and for the new one, every fluid point moves by the
-    difference of the two placements, back onto its wall, end or axis, and
-    the relaxation starts from there.
+    then move incrementally, as with `smoothing incremental` (back onto
+    their wall, end or axis), and carry its corrections: the relaxation
+    starts from there.
 \*---------------------------------------------------------------------------*/
 
 #ifndef foamrbc_fluidMeshMotion_H
