@@ -14,6 +14,7 @@ interrupted steady solve continues from its latest written iteration.
 
 from __future__ import annotations
 
+import json
 import math
 import re
 import shutil
@@ -27,6 +28,7 @@ from ..scene import layout
 from ..case import application, needs_mesh
 from ..case.rbc_case import RbcCase
 from ..errors import FoamrbcError, MissingPhysicsError, UsageError
+from ..foam import run_program
 
 def plasma_resistance(case: Path, scene: dict) -> dict:
     """Δp/Q of the solved window and the plasma-only Poiseuille value for a constant radius."""
@@ -151,10 +153,25 @@ def _retry_on_a_fresh_mesh(case: Path, scene: dict, outcome, last_remesh: float 
     return latest > 0 and (last_remesh is None or latest > last_remesh)
 
 
+def _only_cytosol_fails(rbc: RbcCase, scene: dict) -> bool:
+    """Whether the latest time's plasma is within the scene's quality limits (foamrbcMeshQuality's
+    figures per zone): the failing faces are then a cytosol's, or between it and its membrane, which
+    a fresh mesh of the cytosol mends."""
+    latest = rbc.latest_time()
+    out = rbc.path / ".foamrbc" / "quality.json"
+    out.parent.mkdir(exist_ok=True)
+    run_program("foamrbcMeshQuality", rbc.path, ["-time", latest.name, "-output", str(out)],
+                log_name="log.foamrbcMeshQuality")
+    plasma = json.loads(out.read_text())["regions"]["plasma"]
+    limits = scene["quality"]
+    return (plasma["max_non_orthogonality_deg"] <= limits["max_non_orthogonality_deg"]
+            and plasma["max_skewness"] <= limits["max_skewness"])
+
+
 def _run_cells(rbc: RbcCase, scene: dict) -> None:
     from .solver import SolverOutcome, run_rbcfoam
 
-    from .remesh import remesh
+    from .remesh import remesh, remesh_cytosol
 
     case = rbc.path
     started = time.perf_counter()
@@ -175,10 +192,14 @@ def _run_cells(rbc: RbcCase, scene: dict) -> None:
             outcome = SolverOutcome("remesh", outcome.time_s, f"diverged: {outcome.reason}")
         if outcome.state != "remesh":
             break
+        cytosol_only = False
         if not scene["quality"]["remesh"]:
-            # the seed's standard ALE has no remeshing: where the mesh fails is the result
-            outcome = SolverOutcome("stopped", outcome.time_s, f"{outcome.reason}; quality.remesh is off")
-            break
+            # the seed's standard ALE has no remeshing: where the mesh fails is the result, unless
+            # only a cytosol fails and the scene lets it be meshed afresh inside its membrane
+            cytosol_only = scene["quality"]["cytosol_remesh"] and _only_cytosol_fails(rbc, scene)
+            if not cytosol_only:
+                outcome = SolverOutcome("stopped", outcome.time_s, f"{outcome.reason}; quality.remesh is off")
+                break
         steps_now = rbc.step_count()
         futile = futile + 1 if steps_now - steps_before <= 1 else 0
         steps_before = steps_now
@@ -193,7 +214,7 @@ def _run_cells(rbc: RbcCase, scene: dict) -> None:
             raise FoamrbcError(
                 f"rbcFoam asked for a remesh at t = {latest.name} s again, right after remeshing there "
                 f"({outcome.reason}); the new mesh is no better. Everything computed so far is kept.")
-        summary = remesh(case, scene, latest.name, outcome.reason)
+        summary = (remesh_cytosol if cytosol_only else remesh)(case, scene, latest.name, outcome.reason)
         last_remesh = float(latest.name)
         species = "" if "species_max_rescale" not in summary else (
             f"; species conserved per red cell's zone (the overlap mapping was off by at most "

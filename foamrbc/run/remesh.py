@@ -237,6 +237,18 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
         except (ValueError, RuntimeError) as exc:
             raise FoamrbcError(f"cannot remesh {case} at t = {time_name}: {first}; with evenly resampled "
                                f"membranes: {exc}. Everything computed so far is kept.") from exc
+    return _install(case, scene, time_name, old, points, meridian, started, resampled, reason)
+
+
+def _install(case: Path, scene: dict, time_name: str, old: PolyMesh, points: np.ndarray, meridian,
+             started: float, resampled: bool, reason: str) -> dict:
+    """Make the meridian mesh ``meridian`` the case's mesh at ``time_name``: the fields mapped onto it
+    (U, p by nearest cell, species by overlap), the membranes' references carried, the old mesh and
+    times archived in ``history/remesh-N``."""
+    now = case / time_name
+    mesh_cfg = scene["mesh"]
+    n_red = scene["cells"]["count"]
+    periodic = layout.is_periodic(scene)
     staging = case / ".foamrbc" / "remesh"
     shutil.rmtree(staging, ignore_errors=True)
     write_wedge_polymesh(meridian, staging / "polyMesh", wedge_angle_deg=mesh_cfg["wedge_angle_deg"],
@@ -294,4 +306,88 @@ def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
                        plasma_o2_change_mol=species.content_change * 360.0 / mesh_cfg["wedge_angle_deg"])
     rbc.record_remesh(RemeshRecord(summary["time_s"], summary["cells_before"], summary["cells_after"],
                                    summary["seconds"], summary["archive"], resampled, reason))
+    return summary
+
+
+def _meridian_of(mesh: PolyMesh, points: np.ndarray, x_min: float, x_max: float):
+    """The case's mesh as a meridian mesh: one node per front wedge point, one face per cell (its
+    front face), each face's zone; node i of the result is front point ``nodes[i]``."""
+    from ..mesh.meridian import MeridianMesh, _classify_boundary, _counter_clockwise
+    from ..post.case_mesh import front_faces
+
+    owners, labels = front_faces(mesh)
+    nodes = np.unique(np.concatenate(labels))
+    index = np.full(len(points), -1, dtype=np.int64)
+    index[nodes] = np.arange(len(nodes))
+    xr = _meridian(points, nodes)
+    xr[np.hypot(points[nodes, 1], points[nodes, 2]) == 0.0, 1] = 0.0
+    zone_of = np.empty(mesh.n_cells, dtype=object)
+    for name, cells in mesh.cell_zones.items():
+        zone_of[cells] = name
+    if any(z is None for z in zone_of):
+        raise FoamrbcError("a cell of the mesh is in no cellZone; cannot tell the cytosol from the plasma")
+    faces = _counter_clockwise(xr, [index[f] for f in labels])
+    return MeridianMesh(points=xr, faces=faces, zone=[zone_of[c] for c in owners],
+                        boundary=_classify_boundary(xr, faces, x_min, x_max)), index
+
+
+def _far_field_now(old: PolyMesh, points: np.ndarray, bounds: list[float]) -> tuple[float, float]:
+    """The standard ALE's far-field interval in today's positions: the x where the columns behind
+    and ahead of the near region meet it now (its reference interval is ``bounds``)."""
+    reference = old.points
+    centres0 = _cell_centres(old, reference)[:, 0]
+    near = (centres0 >= bounds[0]) & (centres0 <= bounds[1])
+    offsets = np.concatenate([[0], np.cumsum(old.face_sizes)])
+    interface = []
+    for face, (own, nei) in enumerate(zip(old.owner, old.neighbour)):
+        if near[own] != near[nei]:
+            interface.extend(old.face_points[offsets[face]:offsets[face + 1]])
+    interface = np.unique(interface)
+    mid = 0.5 * (bounds[0] + bounds[1])
+    rear = interface[reference[interface, 0] < mid]
+    front = interface[reference[interface, 0] >= mid]
+    xa, xb = float(points[rear, 0].mean()), float(points[front, 0].mean())
+    centres = _cell_centres(old, points)[:, 0]
+    inside = (centres >= xa) & (centres <= xb)
+    if not np.array_equal(inside, near):
+        raise FoamrbcError(f"the far field's interface is no longer a line across the capillary (near region now "
+                           f"[{xa * 1e6:.3f}, {xb * 1e6:.3f}] um, {np.count_nonzero(inside != near)} cell(s) on the "
+                           "wrong side); cannot carry it over a cytosol remesh")
+    return xa, xb
+
+
+def remesh_cytosol(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
+    """Mesh each red cell's cytosol afresh inside its membrane at ``time_name``, every other cell and
+    point of the mesh kept where it is (``quality.cytosol_remesh``: the standard ALE, whose frame's
+    mesh is never remeshed). Return a summary of the remesh."""
+    from foamlib import FoamFile
+
+    from ..mesh.cytosol import replace_cytosol
+
+    started = time.perf_counter()
+    case = Path(case)
+    now = case / time_name
+    if not (now / "U").is_file() or not (now / "p").is_file():
+        raise FoamrbcError(f"cannot remesh the cytosol of {case} at t = {time_name}: no written fields U and p in {now}")
+    old = read_polymesh(case / "constant" / "polyMesh")
+    moved = now / "polyMesh" / "points"
+    points = read_points(moved) if moved.is_file() else old.points
+    x_min, x_max = float(points[:, 0].min()), float(points[:, 0].max())
+    meridian, node_of = _meridian_of(old, points, x_min, x_max)
+    size = scene["mesh"]["size_um"] * layout.UM
+    for k in range(scene["cells"]["count"]):
+        inner = _meridian_chain(old, points, faces_between(old, f"membrane_{k}", f"cytosol_{k}"))
+        try:
+            meridian = replace_cytosol(meridian, f"cytosol_{k}", node_of[inner], size, x_min, x_max)
+        except (ValueError, RuntimeError) as exc:
+            raise FoamrbcError(f"cannot remesh the cytosol of cell {k} of {case} at t = {time_name}: {exc}. "
+                               "Everything computed so far is kept.") from exc
+    properties = FoamFile(case / "constant" / "membraneProperties")
+    far = None
+    if ("meshMotion", "farField") in properties:
+        far = _far_field_now(old, points, [float(v) for v in properties["meshMotion", "farField"]])
+    summary = _install(case, scene, time_name, old, points, meridian, started, False, f"cytosol only: {reason}")
+    if far is not None:
+        # the new mesh is the smoothing's reference: its interval in today's positions
+        properties["meshMotion", "farField"] = list(far)
     return summary

@@ -189,6 +189,9 @@ SCHEMA: dict[str, dict[str, Key]] = {
         "max_skewness": _positive("remesh above this skewness", 4.0),
         "remesh": Key(True, bool, "remesh when the quality crosses a limit; false stops the run there instead "
                       "(the seed's standard ALE, to see where it fails)"),
+        "cytosol_remesh": Key(False, bool, "with remesh false (the standard ALE): where the mesh fails only in a red "
+                              "cell's cytosol (the plasma within the limits), mesh that cytosol afresh inside its "
+                              "membrane and go on, every plasma and membrane cell kept (docs/decisions/mesh-motion.md)"),
         "remesh_settled_above_deg": Key(
             10.0, (int, float), "with physics.freeze_steady_flow, without species: where the cells' shape has settled on a "
             "mesh whose max non-orthogonality exceeds a fresh one's by more than this [deg], remesh there "
@@ -311,6 +314,10 @@ def resolve(raw: dict, base_dir: Path | None = None) -> dict:
         raise SceneError("mesh.far_field_margin_um", scene["mesh"]["far_field_margin_um"],
                          "null unless quality.remesh is false: the far field is laid out once, around the "
                          "cells as they start, and a remesh would not lay it out again")
+    if scene["quality"]["cytosol_remesh"] and scene["quality"]["remesh"]:
+        raise SceneError("quality.cytosol_remesh", True,
+                         "false unless quality.remesh is false: with remeshing on, the whole mesh is made "
+                         "afresh where it fails, the cytosol with it")
     if scene["physics"]["flow"] or scene["physics"]["species"]:
         from .layout import check_geometry
 
