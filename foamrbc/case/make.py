@@ -202,8 +202,9 @@ FREEZE_RIGID_TOLERANCE = {"species": 0.02, "flow": 2e-5}
 
 def _mesh_motion(scene: dict) -> str:
     """membraneProperties' meshMotion entry: the standard ALE's far field, if the scene has one, the
-    relaxation of bad faces (mesh.relax_above_deg), the attached ring (mesh.attached_layer) and the
-    smoothing's form (mesh.smoothing), if not the defaults."""
+    relaxation of bad faces (mesh.relax_above_deg), the attached ring (mesh.attached_layer), the
+    cytosol's placement (mesh.cytosol_placement) and the smoothing's form (mesh.smoothing), if not
+    the defaults."""
     entries = []
     far = layout.far_field(scene)
     if far is not None:
@@ -217,6 +218,9 @@ def _mesh_motion(scene: dict) -> str:
     if scene["mesh"]["attached_layer"]:
         entries.append("// the ring of fluid cells around each membrane moves with it (mesh.attached_layer)\n"
                        "    attachedLayer yes;")
+    if scene["mesh"]["cytosol_placement"] != "smoothing":
+        entries.append("// the cytosol placed from the membrane's inner surface (mesh.cytosol_placement)\n"
+                       f"    cytosolPlacement {scene['mesh']['cytosol_placement']};")
     if scene["mesh"]["smoothing"] != "total":
         entries.append("// what the fluid points' smoothing places (mesh.smoothing)\n"
                        f"    smoothing {scene['mesh']['smoothing']};")

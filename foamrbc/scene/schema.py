@@ -169,6 +169,13 @@ SCHEMA: dict[str, dict[str, Key]] = {
                          "that a membrane at rest leaves the fluid mesh where it is "
                          "(docs/decisions/mesh-motion.md)",
                          choices=("total", "incremental")),
+        "cytosol_placement": Key("smoothing", str,
+                                 "how the cytosol's points move: 'smoothing', with the plasma's (the "
+                                 "Laplacian of their displacement); 'frames', placed from the membrane's inner "
+                                 "surface alone, each point carried by the surface segments' frames around it, "
+                                 "so the cytosol turns with the membrane and does not wear from step to step; "
+                                 "serial runs only (docs/decisions/mesh-motion.md)",
+                                 choices=("smoothing", "frames")),
         "wedge_angle_deg": Key(5.0, (int, float), "wedge angle of the axisymmetric mesh [deg]",
                                check=lambda v: 0 < v <= 10, allowed="0 < angle <= 10"),
     },

@@ -174,12 +174,30 @@ Foam::fluidMeshMotion::fluidMeshMotion
             );
         }
 
-        // the relaxation moves neither the membrane's points, the ring's
-        // nor the boundary's
+        const word placement
+        (
+            motionDict
+          ? motionDict->getOrDefault<word>("cytosolPlacement", "smoothing")
+          : word("smoothing")
+        );
+        if (placement != "smoothing" && placement != "frames")
+        {
+            FatalIOErrorInFunction(*motionDict)
+                << "membraneProperties: meshMotion.cytosolPlacement " << placement
+                << ": allowed values are smoothing, frames" << exit(FatalIOError);
+        }
+        if (placement == "frames")
+        {
+            frames_.reset(new cytosolFrames(mesh, solid, points0_, excluded, onAxis_));
+        }
+
+        // the relaxation moves neither the membrane's points, the ring's,
+        // the cytosol's frames' nor the boundary's
         bitSet fixed(solid.isMembranePoint());
         fixed.resize(mesh.nPoints());
         fixed |= excluded;
         if (layer_) fixed.set(layer_->points());
+        if (frames_) fixed.set(frames_->points());
         const scalar above =
             motionDict
           ? motionDict->getOrDefault<scalar>("relaxNonOrthogonalityAbove", defaultRelaxAbove)
@@ -395,6 +413,16 @@ void Foam::fluidMeshMotion::heldMembraneCells
 {
     cells = solid_.isMembraneCell().toc();
     if (layer_) cells.append(layer_->cells());
+    if (frames_)
+    {
+        // the ring's cytosol cells are the cytosol's too: each held once
+        bitSet held(mesh_.nCells());
+        held.set(cells);
+        for (const label c : frames_->cells())
+        {
+            if (!held.test(c)) cells.append(c);
+        }
+    }
     values.setSize(cells.size());
     values = Zero;
     forAll(cells, i)
@@ -413,14 +441,27 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::prescribed
 ) const
 {
     tmp<pointField> tgiven(new pointField(membranePositions));
-    if (!layer_) return tgiven;
     pointField& given = tgiven.ref();
-    const List<vector2D> ring(layer_->positions(membranePositions));
-    forAll(ring, i)
+    if (layer_)
     {
-        const label pointi = layer_->points()[i];
-        given[pointi] =
-            onWedge(pointi, ring[i].x(), onAxis_.test(pointi) ? 0 : max(ring[i].y(), 0));
+        const List<vector2D> ring(layer_->positions(membranePositions));
+        forAll(ring, i)
+        {
+            const label pointi = layer_->points()[i];
+            given[pointi] =
+                onWedge(pointi, ring[i].x(), onAxis_.test(pointi) ? 0 : max(ring[i].y(), 0));
+        }
+    }
+    if (frames_)
+    {
+        // after the ring: the frames place its cytosol side too
+        const List<vector2D> placed(frames_->positions(membranePositions));
+        forAll(placed, i)
+        {
+            const label pointi = frames_->points()[i];
+            given[pointi] =
+                onWedge(pointi, placed[i].x(), onAxis_.test(pointi) ? 0 : max(placed[i].y(), 0));
+        }
     }
     return tgiven;
 }
@@ -433,7 +474,6 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::placement
     const pointField& pointDisplacement
 ) const
 {
-    const bitSet& isMembrane = solid_.isMembranePoint();
     // A periodic window's ends may sit anywhere along the train: they move
     // axially with the smoothing's mean displacement on them (the same for
     // both, which the cyclic displacement makes equal), so they stay planar,
@@ -458,7 +498,7 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::placement
     pointField& xNew = tnew.ref();
     forAll(xNew, pointi)
     {
-        if (isMembrane.test(pointi) || (layer_ && layer_->isLayerPoint(pointi)))
+        if (prescribedPoint(pointi))
         {
             xNew[pointi] = membranePositions[pointi];
             continue;
@@ -565,7 +605,6 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
     const pointField& membranePositions
 )
 {
-    const bitSet& isMembrane = solid_.isMembranePoint();
 
     // Incremental (and with the relaxation) the fluid points carry their
     // history from step to step: the current mesh moves by what the
@@ -601,11 +640,7 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
         forAll(xNew, pointi)
         {
             // the membrane's, the ring's and pinned points are where the placement put them
-            if
-            (
-                isMembrane.test(pointi) || onFixed_.test(pointi)
-             || (layer_ && layer_->isLayerPoint(pointi))
-            )
+            if (prescribedPoint(pointi) || onFixed_.test(pointi))
             {
                 continue;
             }

@@ -54,6 +54,10 @@ Description
     both assembled on the current mesh): a membrane at rest then leaves the
     fluid mesh where it is, where the total placement, assembled on the mesh
     it produced, fed that mesh back into itself.
+        meshMotion { cytosolPlacement frames; }
+    (mesh.cytosol_placement; default smoothing) places every cytosol point
+    from the membrane's inner surface (cytosolFrames) and holds the
+    cytosol's cells in the smoothing like the membrane's.
         meshMotion { relaxNonOrthogonalityAbove 45; }
     (mesh.relax_above_deg; 0 or absent: off) straightens the faces above
     that angle after the smoothing (orthogonalRelaxation). The fluid points
@@ -71,6 +75,7 @@ Description
 #include "redCellMeasures.H"
 #include "orthogonalRelaxation.H"
 #include "membraneLayer.H"
+#include "cytosolFrames.H"
 #include "runTimeSelectionTables.H"
 
 namespace Foam
@@ -142,6 +147,21 @@ protected:
     //- The ring of fluid cells moved with the membrane as if extruded from
     //  it (meshMotion.attachedLayer; empty: off)
     autoPtr<membraneLayer> layer_;
+
+    //- The cytosol placed from the membrane's inner surface by its
+    //  segments' frames (meshMotion.cytosolPlacement frames; empty: the
+    //  smoothing places it)
+    autoPtr<cytosolFrames> frames_;
+
+    //- Whether a point is placed with the membrane, not by the smoothing:
+    //  the membrane's own, the attached ring's and the cytosol's frames'
+    bool prescribedPoint(label pointi) const
+    {
+        return
+            solid_.isMembranePoint().test(pointi)
+         || (layer_ && layer_->isLayerPoint(pointi))
+         || (frames_ && frames_->isPlaced(pointi));
+    }
 
     //- The given membrane positions with the ring's points placed on them
     //  (the positions the smoothing holds fixed)
