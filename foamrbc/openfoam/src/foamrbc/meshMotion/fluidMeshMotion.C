@@ -213,6 +213,28 @@ Foam::fluidMeshMotion::fluidMeshMotion
         wallX_[i] = sortedX[i];
         wallR_[i] = wr[sortedX.indices()[i]];
     }
+
+    inFarField_.setSize(mesh.nPoints());
+    radialFraction0_.setSize(mesh.nPoints(), 0);
+    if (farField_.size() && wallX_.size())
+    {
+        // strictly outside the near region: its interface's points, shared
+        // with the unstructured mesh, move with the smoothing
+        const scalar tolX = 1e-9*(farField_[1] - farField_[0]);
+        forAll(points0_, pointi)
+        {
+            const vector2D m0(meridian(points0_[pointi]));
+            if
+            (
+                (m0.x() < farField_[0] - tolX || m0.x() > farField_[1] + tolX)
+             && !onWall_.test(pointi) && !onAxis_.test(pointi) && !onFixed_.test(pointi)
+            )
+            {
+                inFarField_.set(pointi);
+                radialFraction0_[pointi] = m0.y()/initialWallRadius(m0.x());
+            }
+        }
+    }
 }
 
 
@@ -517,6 +539,7 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::placement
             if (onEnds_.test(pointi)) x = m0.x() + s + endX;  // corners: with the ends
             r = wallRadius(x);                          // wall: slide along it
         }
+        r = farFieldRadius(pointi, x, r);               // far field: rows on R(x)
         if (onFixed_.test(pointi))                      // fixed patches: pinned
         {
             x = m0.x();
@@ -653,6 +676,7 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
             if (onCyclic_.test(pointi)) r = raw.y();
             if (onAxis_.test(pointi)) r = 0;
             if (onWall_.test(pointi)) r = wallRadius(x);
+            r = farFieldRadius(pointi, x, r);
             xNew[pointi] = onWedge(pointi, x, max(r, 0));
         }
     }

@@ -115,6 +115,25 @@ protected:
     //  (meshMotion.farField; empty: none)
     scalarList farField_;
 
+    //- Far-field points (reference x outside farField_, off the wall and
+    //  the axis) and their reference fraction of the wall's radius: the
+    //  columns' rows are put back on R(x) at that fraction after every
+    //  placement (farFieldRows)
+    bitSet inFarField_;
+    scalarField radialFraction0_;
+
+    //- Put the far field's points at their rows' fraction of the wall
+    //  radius at their x: the structured columns are laid out at fractions
+    //  of R(x), and the smoothing's far field, 1e-3 of the near region's
+    //  diffusivity, is solved only as well as the near region dominates the
+    //  residual: its rows drifted from step to step, and where the columns
+    //  slid into the throat's exit the row next to the wall caught up with
+    //  it (bottleneck-ale with the cytosol's frames, 0.78 s)
+    scalar farFieldRadius(label pointi, scalar x, scalar r) const
+    {
+        return inFarField_.test(pointi) ? radialFraction0_[pointi]*wallRadius(x) : r;
+    }
+
     //- Diffusivity of the far field relative to the uniform one beyond the
     //  capillary's largest radius: with the near region's strain at most
     //  this fraction of the far field's, its unstructured cells keep their
