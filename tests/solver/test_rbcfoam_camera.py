@@ -400,6 +400,8 @@ def test_the_standard_ales_far_field_keeps_its_rows_at_fractions_of_the_radius(t
     assert slid.sum() > 20
     fraction0 = r0[slid] / profile.radius(x0[slid])
     fraction = r[slid] / profile.radius(x[slid])
-    # the rows of a column stay where a linear radial scaling puts them, to 2 % of the radius
-    # (the Laplacian's own departure from it where R varies along the column)
-    np.testing.assert_allclose(fraction, fraction0, atol=0.02)
+    # the rows of a column stay where a linear radial scaling puts them: rbcFoam puts the far
+    # field's points back at their fraction of the wall's R(x), interpolated linearly between the
+    # wall's points (0.6 um apart), which departs from the smooth profile by up to 0.24 % of the
+    # radius in the 4 um transition (measured); 0.5 % bounds that
+    np.testing.assert_allclose(fraction, fraction0, atol=0.005)
