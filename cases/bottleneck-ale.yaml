@@ -30,11 +30,13 @@ mesh:
   far_field_margin_um: 9.0
   far_field_axial_size_um: 1.4
   # the same motion as bottleneck-camera's: the ring of fluid cells around the membrane moves with
-  # it, so neither method's start-up mesh biases the settled shape, and the fluid points move by
-  # the smoothing's change over each move; the two then agree within 0.12 % in position and 1.0 %
-  # in L/D to where this one stops, 464.6 um on (docs/validation/transits.md)
+  # it, so neither method's start-up mesh biases the settled shape, the fluid points move by the
+  # smoothing's change over each move, and the cytosol is placed by the membrane's frames; the two
+  # then agree within 0.13 % in position and 1.33 % in L/D to where this one stops, 469.3 um on
+  # (docs/validation/transits.md)
   attached_layer: true
   smoothing: incremental
+  cytosol_placement: frames
 quality:
   # the seed's standard ALE has no remeshing: the run stops where its mesh fails (that is the result)
   remesh: false

@@ -34,10 +34,13 @@ mesh:
   # the ring of fluid cells around the membrane moves with it: the start-up's mesh then does not
   # bias the settled shape (L/D within 0.3 % of a fresh mesh's) and needs no settled remesh; the
   # fluid points move by the smoothing's change over each move, so a cell at rest leaves the mesh
-  # at rest: none in a straight part; 14 remeshes over the whole transit, 7 of them at the throat's
-  # exit (9-14 between runs whose equations differ by a tolerance: docs/validation/transits.md)
+  # at rest: none in a straight part
   attached_layer: true
   smoothing: incremental
+  # the cytosol placed from the membrane's inner surface by its segments' frames, without memory:
+  # it does not wear in the throat and at its exit, 5 remeshes over the whole transit against 14
+  # with the ring's cytosol (docs/validation/transits.md)
+  cytosol_placement: frames
 quality:
   # the settled remesh is there for the bias a sheared ring puts on the shape; with the ring
   # attached there is none to remove
