@@ -12,7 +12,6 @@ from __future__ import annotations
 import numpy as np
 
 from .meridian import (
-    SIZE_GRADING,
     MeridianMesh,
     _GMSH_FALLBACKS,
     _GMSH_OPTIONS,
@@ -20,7 +19,8 @@ from .meridian import (
     _classify_boundary,
     _counter_clockwise,
     _gmsh_model,
-    _twice_areas,
+    _surface_faces,
+    graded_size_field,
 )
 
 
@@ -60,17 +60,7 @@ def _mesh_inside(inner, spacing, size, verbose, options):
         surface = geo.addPlaneSurface([geo.addCurveLoop(curves + [axis])])
         geo.mesh.setRecombine(2, surface)
         geo.synchronize()
-        fld = gmsh.model.mesh.field
-        distance = fld.add("Distance")
-        fld.setNumbers(distance, "CurvesList", curves)
-        fld.setNumber(distance, "Sampling", 6)
-        grow = fld.add("Threshold")
-        fld.setNumber(grow, "InField", distance)
-        fld.setNumber(grow, "SizeMin", spacing)
-        fld.setNumber(grow, "SizeMax", size)
-        fld.setNumber(grow, "DistMin", 0.5 * spacing)
-        fld.setNumber(grow, "DistMax", 0.5 * spacing + max(size - spacing, 0.0) / SIZE_GRADING)
-        fld.setAsBackgroundMesh(grow)
+        gmsh.model.mesh.field.setAsBackgroundMesh(graded_size_field(gmsh, curves, spacing, size))
         gmsh.option.setNumber("Mesh.MeshSizeMax", size)
         try:
             gmsh.model.mesh.generate(2)
@@ -85,19 +75,7 @@ def _mesh_inside(inner, spacing, size, verbose, options):
         points[index_of[on_axis.astype(np.int64)], 1] = 0.0
         corners = np.array([index_of[int(mesh.getNodes(0, t)[0][0])] for t in tags])
         points[corners] = inner  # exactly the membrane's nodes
-        faces = []
-        types, _, node_lists = mesh.getElements(2, surface)
-        for etype, nodes in zip(types, node_lists):
-            n = {2: 3, 3: 4}.get(int(etype))
-            if n is None:
-                raise RuntimeError(f"gmsh produced elements of type {etype} in the cytosol")
-            block = index_of[nodes.astype(np.int64)].reshape(-1, n)
-            over = np.flatnonzero(_twice_areas(points, block) <= 0)
-            if over.size:
-                where = points[block[over[0]]].mean(axis=0) * 1e6
-                raise _InvertedElements(f"{over.size} element(s) of the cytosol turned over, the first at "
-                                        f"x = {where[0]:.3f} µm, r = {where[1]:.3f} µm")
-            faces.extend(block)
+        faces = _surface_faces(mesh, surface, index_of, points, "cytosol")
     return points, corners, faces
 
 

@@ -657,22 +657,28 @@ def _build_wall(geo, point, profile, contours, x_min, x_max, size, g) -> list[in
     return curves
 
 
+def graded_size_field(gmsh, curves: list[int], spacing: float, size: float) -> int:
+    """A gmsh size field: ``spacing`` at the curves (a membrane's), growing by ``SIZE_GRADING`` per
+    cell width to ``size``."""
+    fld = gmsh.model.mesh.field
+    distance = fld.add("Distance")
+    fld.setNumbers(distance, "CurvesList", curves)
+    fld.setNumber(distance, "Sampling", 6)
+    grow = fld.add("Threshold")
+    fld.setNumber(grow, "InField", distance)
+    fld.setNumber(grow, "SizeMin", spacing)
+    fld.setNumber(grow, "SizeMax", size)
+    fld.setNumber(grow, "DistMin", 0.5 * spacing)
+    fld.setNumber(grow, "DistMax", 0.5 * spacing + max(size - spacing, 0.0) / SIZE_GRADING)
+    return grow
+
+
 def _set_sizes(gmsh, g: _Geometry, contours, spacings, gaps, size, gap_cells):
     """Background size: fine at the membranes, growing to ``size``; gaps resolved."""
     fld = gmsh.model.mesh.field
     fields = []
     for k, c in enumerate(contours):
-        spacing = min(spacings[k], size)
-        membrane = fld.add("Distance")
-        fld.setNumbers(membrane, "CurvesList", g.outer_curves[k] + g.inner_curves[k])
-        fld.setNumber(membrane, "Sampling", 6)
-        grow = fld.add("Threshold")
-        fld.setNumber(grow, "InField", membrane)
-        fld.setNumber(grow, "SizeMin", spacing)
-        fld.setNumber(grow, "SizeMax", size)
-        fld.setNumber(grow, "DistMin", 0.5 * spacing)
-        fld.setNumber(grow, "DistMax", 0.5 * spacing + max(size - spacing, 0.0) / SIZE_GRADING)
-        fields.append(grow)
+        fields.append(graded_size_field(gmsh, g.outer_curves[k] + g.inner_curves[k], min(spacings[k], size), size))
 
         # In the plasma between cell and wall, the local gap width is about
         # (distance to the membrane) + (distance to the wall): sizing by a
@@ -719,22 +725,9 @@ def _collect(gmsh, g: _Geometry, contours, layers, x_min, x_max) -> MeridianMesh
     faces, zone = [], []
 
     def take(surface, name):
-        types, _, node_lists = mesh.getElements(2, surface)
-        for etype, nodes in zip(types, node_lists):
-            n = {2: 3, 3: 4}.get(int(etype))
-            if n is None:
-                raise RuntimeError(f"gmsh produced elements of type {etype} in {name}")
-            block = index_of[nodes.astype(np.int64)].reshape(-1, n)
-            # gmsh orients every element of a plane surface counter-clockwise (the surface's
-            # normal is +z); one running clockwise is turned over, overlapping its neighbours
-            over = np.flatnonzero(_twice_areas(points, block) <= 0)
-            if over.size:
-                where = points[block[over[0]]].mean(axis=0) * 1e6
-                raise _InvertedElements(
-                    f"{over.size} element(s) of the {name} turned over, the first at "
-                    f"x = {where[0]:.3f} µm, r = {where[1]:.3f} µm")
-            faces.extend(block)
-            zone.extend([name] * len(block))
+        block = _surface_faces(mesh, surface, index_of, points, name)
+        faces.extend(block)
+        zone.extend([name] * len(block))
 
     take(g.plasma, "plasma")
     for k, c in enumerate(contours):
@@ -782,6 +775,28 @@ def _collect(gmsh, g: _Geometry, contours, layers, x_min, x_max) -> MeridianMesh
     faces = _counter_clockwise(points, faces)
     boundary = _classify_boundary(points, faces, x_min, x_max)
     return MeridianMesh(points=points, faces=faces, zone=zone, boundary=boundary)
+
+
+def _surface_faces(mesh, surface: int, index_of: np.ndarray, points: np.ndarray, name: str) -> list[np.ndarray]:
+    """The triangles and quads gmsh made of a plane surface, as point-index arrays; raises
+    _InvertedElements for one that runs clockwise."""
+    faces = []
+    types, _, node_lists = mesh.getElements(2, surface)
+    for etype, nodes in zip(types, node_lists):
+        n = {2: 3, 3: 4}.get(int(etype))
+        if n is None:
+            raise RuntimeError(f"gmsh produced elements of type {etype} in {name}")
+        block = index_of[nodes.astype(np.int64)].reshape(-1, n)
+        # gmsh orients every element of a plane surface counter-clockwise (the surface's
+        # normal is +z); one running clockwise is turned over, overlapping its neighbours
+        over = np.flatnonzero(_twice_areas(points, block) <= 0)
+        if over.size:
+            where = points[block[over[0]]].mean(axis=0) * 1e6
+            raise _InvertedElements(
+                f"{over.size} element(s) of the {name} turned over, the first at "
+                f"x = {where[0]:.3f} µm, r = {where[1]:.3f} µm")
+        faces.extend(block)
+    return faces
 
 
 def _twice_areas(points: np.ndarray, block: np.ndarray) -> np.ndarray:

@@ -189,16 +189,21 @@ def _remapped_species(scene: dict, now: Path, old: PolyMesh, points: np.ndarray,
                            "everything computed so far is kept") from exc
 
 
+def _state_at(case: Path, time_name: str, what: str) -> tuple[PolyMesh, np.ndarray]:
+    """The case's mesh and its points at ``time_name``, which must have U and p written."""
+    now = case / time_name
+    if not (now / "U").is_file() or not (now / "p").is_file():
+        raise FoamrbcError(f"cannot {what} {case} at t = {time_name}: no written fields U and p in {now}")
+    old = read_polymesh(case / "constant" / "polyMesh")
+    moved = now / "polyMesh" / "points"
+    return old, read_points(moved) if moved.is_file() else old.points
+
+
 def remesh(case: Path, scene: dict, time_name: str, reason: str = "") -> dict:
     """Remesh ``case`` at its time directory ``time_name``; return a summary of the remesh."""
     started = time.perf_counter()
     case = Path(case)
-    now = case / time_name
-    if not (now / "U").is_file() or not (now / "p").is_file():
-        raise FoamrbcError(f"cannot remesh {case} at t = {time_name}: no written fields U and p in {now}")
-    old = read_polymesh(case / "constant" / "polyMesh")
-    moved = now / "polyMesh" / "points"
-    points = read_points(moved) if moved.is_file() else old.points
+    old, points = _state_at(case, time_name, "remesh")
     n_red = scene["cells"]["count"]
     contours = [membrane_surfaces(old, points, k) for k in range(n_red)]
 
@@ -366,12 +371,7 @@ def remesh_cytosol(case: Path, scene: dict, time_name: str, reason: str = "") ->
 
     started = time.perf_counter()
     case = Path(case)
-    now = case / time_name
-    if not (now / "U").is_file() or not (now / "p").is_file():
-        raise FoamrbcError(f"cannot remesh the cytosol of {case} at t = {time_name}: no written fields U and p in {now}")
-    old = read_polymesh(case / "constant" / "polyMesh")
-    moved = now / "polyMesh" / "points"
-    points = read_points(moved) if moved.is_file() else old.points
+    old, points = _state_at(case, time_name, "remesh the cytosol of")
     x_min, x_max = float(points[:, 0].min()), float(points[:, 0].max())
     meridian, node_of = _meridian_of(old, points, x_min, x_max)
     size = scene["mesh"]["size_um"] * layout.UM

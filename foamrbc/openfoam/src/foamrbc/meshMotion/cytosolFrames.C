@@ -1,13 +1,11 @@
 #include "cytosolFrames.H"
 #include "fluidMeshMotion.H"
+#include "membraneLayer.H"
 
 namespace
 {
-    // unit normal of a meridian segment's tangent, turned +90 degrees
-    Foam::vector2D across(const Foam::vector2D& t)
-    {
-        return Foam::vector2D(-t.y(), t.x());
-    }
+    using Foam::membraneLayer;
+    Foam::vector2D across(const Foam::vector2D& t) { return membraneLayer::across(t); }
 }
 
 
@@ -30,9 +28,7 @@ Foam::cytosolFrames::cytosolFrames
             << " only (a segment's frame needs both of its points); run without"
             << " it in parallel" << exit(FatalError);
     }
-    const bitSet& isMembraneCell = solid.isMembraneCell();
     const bitSet& isMembranePoint = solid.isMembranePoint();
-    const scalar tol = 1e-9*mesh.bounds().mag();
 
     labelList zone(mesh.nCells(), -1);
     for (label k = 0; k < solid.nRedCells(); ++k)
@@ -44,32 +40,17 @@ Foam::cytosolFrames::cytosolFrames
         }
     }
 
-    // each red cell's inner surface: the meridian edge of every face between
-    // one of its membrane cells and its cytosol
+    // each red cell's inner surface: the bands' segments on its cytosol's side
     List<DynamicList<label>> segA(solid.nRedCells()), segB(solid.nRedCells());
-    for (label facei = 0; facei < mesh.nInternalFaces(); ++facei)
     {
-        const label own = mesh.faceOwner()[facei];
-        const label nei = mesh.faceNeighbour()[facei];
-        const label fluid =
-            isMembraneCell.test(own) && zone[nei] >= 0 ? nei
-          : isMembraneCell.test(nei) && zone[own] >= 0 ? own
-          : -1;
-        if (fluid < 0) continue;
-        const face& f = mesh.faces()[facei];
-        const label a = f[0];
-        label b = -1;
-        for (const label p : f)
+        DynamicList<label> a, b, segZone;
+        membraneLayer::bandSegments(mesh, solid, points0, zone, a, b, segZone);
+        forAll(a, s)
         {
-            if (mag(fluidMeshMotion::meridian(points0[p]) - fluidMeshMotion::meridian(points0[a])) > tol)
-            {
-                b = p;
-                break;
-            }
+            if (segZone[s] < 0) continue;
+            segA[segZone[s]].append(a[s]);
+            segB[segZone[s]].append(b[s]);
         }
-        if (b < 0) continue;
-        segA[zone[fluid]].append(a);
-        segB[zone[fluid]].append(b);
     }
     labelList segStart(solid.nRedCells() + 1, 0);
     forAll(segA, k)

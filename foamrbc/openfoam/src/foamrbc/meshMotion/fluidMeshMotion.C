@@ -464,27 +464,18 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::prescribed
 {
     tmp<pointField> tgiven(new pointField(membranePositions));
     pointField& given = tgiven.ref();
-    if (layer_)
+    const auto put = [&](const labelList& points, const List<vector2D>& at)
     {
-        const List<vector2D> ring(layer_->positions(membranePositions));
-        forAll(ring, i)
+        forAll(at, i)
         {
-            const label pointi = layer_->points()[i];
+            const label pointi = points[i];
             given[pointi] =
-                onWedge(pointi, ring[i].x(), onAxis_.test(pointi) ? 0 : max(ring[i].y(), 0));
+                onWedge(pointi, at[i].x(), onAxis_.test(pointi) ? 0 : max(at[i].y(), 0));
         }
-    }
-    if (frames_)
-    {
-        // after the ring: the frames place its cytosol side too
-        const List<vector2D> placed(frames_->positions(membranePositions));
-        forAll(placed, i)
-        {
-            const label pointi = frames_->points()[i];
-            given[pointi] =
-                onWedge(pointi, placed[i].x(), onAxis_.test(pointi) ? 0 : max(placed[i].y(), 0));
-        }
-    }
+    };
+    if (layer_) put(layer_->points(), layer_->positions(membranePositions));
+    // after the ring: the frames place its cytosol side too
+    if (frames_) put(frames_->points(), frames_->positions(membranePositions));
     return tgiven;
 }
 

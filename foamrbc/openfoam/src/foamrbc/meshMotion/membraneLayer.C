@@ -1,16 +1,6 @@
 #include "membraneLayer.H"
 #include "fluidMeshMotion.H"
 
-namespace
-{
-    // unit normal of a meridian segment's tangent, turned +90 degrees
-    Foam::vector2D across(const Foam::vector2D& t)
-    {
-        return Foam::vector2D(-t.y(), t.x());
-    }
-}
-
-
 Foam::membraneLayer::membraneLayer
 (
     const fvMesh& mesh,
@@ -40,31 +30,8 @@ Foam::membraneLayer::membraneLayer
         for (const label c : solid.cytosolCells(k)) zone[c] = k;
     }
 
-    // the band's surface segments: the meridian edge of each face between a
-    // membrane cell and a fluid cell, with the fluid cell's zone
-    const scalar tol = 1e-9*mesh.bounds().mag();
     DynamicList<label> segA, segB, segZone;
-    for (label facei = 0; facei < mesh.nInternalFaces(); ++facei)
-    {
-        const label own = mesh.faceOwner()[facei];
-        const label nei = mesh.faceNeighbour()[facei];
-        if (isMembraneCell.test(own) == isMembraneCell.test(nei)) continue;
-        const face& f = mesh.faces()[facei];
-        const label a = f[0];
-        label b = -1;
-        for (const label p : f)
-        {
-            if (mag(fluidMeshMotion::meridian(points0[p]) - fluidMeshMotion::meridian(points0[a])) > tol)
-            {
-                b = p;
-                break;
-            }
-        }
-        if (b < 0) continue;
-        segA.append(a);
-        segB.append(b);
-        segZone.append(zone[isMembraneCell.test(own) ? nei : own]);
-    }
+    bandSegments(mesh, solid, points0, zone, segA, segB, segZone);
 
     // the ring: fluid points of fluid cells that touch a band
     labelList pointZone(mesh.nPoints(), -2);
@@ -131,6 +98,43 @@ Foam::membraneLayer::membraneLayer
     }
     Info<< "membraneLayer: " << points_.size() << " points and " << cells_.size()
         << " cells move with the bands' " << segA.size() << " surface segments" << endl;
+}
+
+
+void Foam::membraneLayer::bandSegments
+(
+    const fvMesh& mesh,
+    const membraneSolid& solid,
+    const pointField& points0,
+    const labelList& zone,
+    DynamicList<label>& segA,
+    DynamicList<label>& segB,
+    DynamicList<label>& segZone
+)
+{
+    const bitSet& isMembraneCell = solid.isMembraneCell();
+    const scalar tol = 1e-9*mesh.bounds().mag();
+    for (label facei = 0; facei < mesh.nInternalFaces(); ++facei)
+    {
+        const label own = mesh.faceOwner()[facei];
+        const label nei = mesh.faceNeighbour()[facei];
+        if (isMembraneCell.test(own) == isMembraneCell.test(nei)) continue;
+        const face& f = mesh.faces()[facei];
+        const label a = f[0];
+        label b = -1;
+        for (const label p : f)
+        {
+            if (mag(fluidMeshMotion::meridian(points0[p]) - fluidMeshMotion::meridian(points0[a])) > tol)
+            {
+                b = p;
+                break;
+            }
+        }
+        if (b < 0) continue;
+        segA.append(a);
+        segB.append(b);
+        segZone.append(zone[isMembraneCell.test(own) ? nei : own]);
+    }
 }
 
 

@@ -32,6 +32,7 @@ Description
 #include "bitSet.H"
 #include "vector2DField.H"
 #include "membraneSolid.H"
+#include "DynamicList.H"
 
 namespace Foam
 {
@@ -69,6 +70,27 @@ public:
     const labelList& points() const { return points_; }
     const labelList& cells() const { return cells_; }
     bool isLayerPoint(label pointi) const { return isLayerPoint_.test(pointi); }
+
+    //- The bands' surface segments on the reference points: the meridian
+    //  edge (two points) of each internal face between a membrane cell and
+    //  a fluid cell, with the fluid cell's zone (zone[cell]: -1 the plasma,
+    //  k the cytosol of red cell k)
+    static void bandSegments
+    (
+        const fvMesh& mesh,
+        const membraneSolid& solid,
+        const pointField& points0,
+        const labelList& zone,
+        DynamicList<label>& segA,
+        DynamicList<label>& segB,
+        DynamicList<label>& segZone
+    );
+
+    //- Unit normal of a meridian segment's unit tangent, turned +90 degrees
+    static vector2D across(const vector2D& t)
+    {
+        return vector2D(-t.y(), t.x());
+    }
 
     //- Meridian positions (x, r) of the ring points, in the order of
     //  points(), for the given membrane point positions
