@@ -321,9 +321,10 @@ def resolve(raw: dict, base_dir: Path | None = None) -> dict:
         raise SceneError("mesh.far_field_margin_um", scene["mesh"]["far_field_margin_um"],
                          "null unless quality.remesh is false: the far field is laid out once, around the "
                          "cells as they start, and a remesh would not lay it out again")
-    if scene["quality"]["cytosol_remesh"] and scene["quality"]["remesh"]:
+    if scene["quality"]["cytosol_remesh"] and (scene["quality"]["remesh"] or physics["frame"] != "ale"):
         raise SceneError("quality.cytosol_remesh", True,
-                         "false unless quality.remesh is false: with remeshing on, the whole mesh is made "
+                         "false unless quality.remesh is false and physics.frame is ale (the standard ALE, "
+                         "whose frame's mesh is never remeshed); with remeshing on, the whole mesh is made "
                          "afresh where it fails, the cytosol with it")
     if scene["physics"]["flow"] or scene["physics"]["species"]:
         from .layout import check_geometry

@@ -83,10 +83,12 @@ def test_mesh_inside_conforms_to_the_membrane_and_fills_its_region():
     assert all(tuple(sorted((int(a), int(b)))) in edges for a, b in zip(corners[:-1], corners[1:]))
 
 
-def test_cytosol_remesh_is_refused_with_remeshing_on():
+@pytest.mark.parametrize("frame, remesh", [("ale", True), ("camera", False)])
+def test_cytosol_remesh_is_the_standard_ales_only(frame, remesh):
     raw = load_scene("smoke")
     base_dir = raw.pop("_base_dir", None)
-    raw["quality"].update({"cytosol_remesh": True})
+    raw["physics"]["frame"] = frame
+    raw["quality"].update({"cytosol_remesh": True, "remesh": remesh})
     with pytest.raises(SceneError, match="quality.cytosol_remesh"):
         resolve(raw, base_dir=base_dir)
 
