@@ -147,3 +147,30 @@ def test_a_cytosol_remesh_keeps_the_plasma_and_the_membrane_and_the_run_goes_on(
     # move the cell's speed by its whole inner flow
     assert abs(u[20] - (2 * u[19] - u[18])) < 2e-3 * abs(u[19])
     assert _quality(case, rbc.latest_time().name)["cytosol_0"]["cells"] == len(new.cell_zones["cytosol_0"])
+
+
+def test_the_run_remeshes_a_failing_cytosol_and_stops_where_the_plasma_fails(tmp_path, capsys):
+    # The smoke cell's cytosol wears faster than the plasma around it (measured: 34 -> 52 -> 60 deg
+    # at 0, 2, 4 ms against the plasma's 31 -> 41 -> 50 deg): with the limit at 50 deg the cytosol
+    # crosses it first and is meshed afresh, and the run stops where the plasma crosses it, since
+    # the standard ALE does not remesh its frame
+    build(progress=lambda *_: None)
+    scene = _scene(8e-3)
+    scene["quality"]["max_non_orthogonality_deg"] = 50.0
+    case = tmp_path / "ale"
+    make_case(scene, case, progress=lambda *_: None)
+    cells = read_polymesh(case / "constant" / "polyMesh").cell_zones
+    assert cli(["run", str(case)]) == 0
+    assert "on mesh quality" in capsys.readouterr().out
+    rbc = RbcCase(case)
+    records = rbc.remeshes()
+    assert records and all(r.reason.startswith("cytosol only") for r in records)
+    status = rbc.finished()
+    assert "quality.remesh is off" in status
+    stop = rbc.latest_time()
+    assert 0 < float(stop.name) < 8e-3
+    quality = _quality(case, stop.name)
+    assert quality["plasma"]["max_non_orthogonality_deg"] > 50.0
+    # the plasma and the membrane kept every cell through the cytosol's remeshes
+    now = read_polymesh(case / "constant" / "polyMesh").cell_zones
+    assert len(now["plasma"]) == len(cells["plasma"]) and len(now["membrane_0"]) == len(cells["membrane_0"])
