@@ -324,8 +324,7 @@ def _meridian_of(mesh: PolyMesh, points: np.ndarray, x_min: float, x_max: float)
     nodes = np.unique(np.concatenate(labels))
     index = np.full(len(points), -1, dtype=np.int64)
     index[nodes] = np.arange(len(nodes))
-    xr = _meridian(points, nodes)
-    xr[np.hypot(points[nodes, 1], points[nodes, 2]) == 0.0, 1] = 0.0
+    xr = _meridian(points, nodes)  # axis points at r = 0 exactly (hypot of zeros)
     zone_of = np.empty(mesh.n_cells, dtype=object)
     for name, cells in mesh.cell_zones.items():
         zone_of[cells] = name

@@ -14,12 +14,10 @@ Foam::cytosolFrames::cytosolFrames
     const fvMesh& mesh,
     const membraneSolid& solid,
     const pointField& points0,
-    const bitSet& excluded,
-    const bitSet& onAxis
+    const bitSet& excluded
 )
 :
-    isPlaced_(mesh.nPoints()),
-    onAxis_(onAxis)
+    isPlaced_(mesh.nPoints())
 {
     if (Pstream::parRun())
     {
@@ -154,7 +152,6 @@ Foam::List<Foam::vector2D> Foam::cytosolFrames::positions
                 weight_[j]
                *(A[s] + fraction_[j]*AB[s] + offset_[j].x()*T[s] + offset_[j].y()*across(T[s]));
         }
-        if (onAxis_.test(points_[i])) x[i].y() = 0;
     }
     return x;
 }

@@ -15,7 +15,8 @@ Description
     cytosol does not wear from step to step. At the 14 states where
     bottleneck-camera remeshed on the smoothing's cytosol (70-73.5 deg), the
     placement's worst cytosol face was 51-61 deg at the throat and its exit
-    (docs/decisions/mesh-motion.md). Axis points stay on the axis.
+    (docs/decisions/mesh-motion.md). Axis points are put back on the axis
+    by the caller, as the attached ring's.
 
     Optional, in constant/membraneProperties (mesh.cytosol_placement):
         meshMotion { cytosolPlacement frames; }     // default smoothing
@@ -36,12 +37,11 @@ namespace Foam
 
 class cytosolFrames
 {
-    //- The placed points, whether a point is one, its cells (those of the
-    //  cytosols) and whether it lies on the axis
+    //- The placed points, whether a point is one, and its cells (those of
+    //  the cytosols)
     labelList points_;
     bitSet isPlaced_;
     labelList cells_;
-    bitSet onAxis_;
 
     //- Per placed point: the range of its (point, segment) entries in the
     //  flat lists below, and its red cell's first inner surface segment
@@ -67,8 +67,7 @@ public:
         const fvMesh& mesh,
         const membraneSolid& solid,
         const pointField& points0,
-        const bitSet& excluded,
-        const bitSet& onAxis
+        const bitSet& excluded
     );
 
     const labelList& points() const { return points_; }
@@ -76,7 +75,8 @@ public:
     bool isPlaced(label pointi) const { return isPlaced_.test(pointi); }
 
     //- Meridian positions (x, r) of the placed points, in the order of
-    //  points(), for the given membrane point positions
+    //  points(), for the given membrane point positions (axis points' r
+    //  as the frames carry them)
     List<vector2D> positions(const pointField& membranePositions) const;
 };
 

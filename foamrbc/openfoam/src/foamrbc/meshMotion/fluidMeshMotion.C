@@ -188,7 +188,7 @@ Foam::fluidMeshMotion::fluidMeshMotion
         }
         if (placement == "frames")
         {
-            frames_.reset(new cytosolFrames(mesh, solid, points0_, excluded, onAxis_));
+            frames_.reset(new cytosolFrames(mesh, solid, points0_, excluded));
         }
 
         // the relaxation moves neither the membrane's points, the ring's,
@@ -212,6 +212,17 @@ Foam::fluidMeshMotion::fluidMeshMotion
     {
         wallX_[i] = sortedX[i];
         wallR_[i] = wr[sortedX.indices()[i]];
+    }
+
+    // the cells the smoothing holds: the membrane's, the ring's and the
+    // frames' cytosol (the ring's cytosol cells are the cytosol's too: each
+    // held once)
+    {
+        bitSet held(solid.isMembraneCell());
+        held.resize(mesh.nCells());
+        if (layer_) held.set(layer_->cells());
+        if (frames_) held.set(frames_->cells());
+        heldCells_ = held.toc();
     }
 
     inFarField_.setSize(mesh.nPoints());
@@ -433,18 +444,7 @@ void Foam::fluidMeshMotion::heldMembraneCells
     vectorField& values
 ) const
 {
-    cells = solid_.isMembraneCell().toc();
-    if (layer_) cells.append(layer_->cells());
-    if (frames_)
-    {
-        // the ring's cytosol cells are the cytosol's too: each held once
-        bitSet held(mesh_.nCells());
-        held.set(cells);
-        for (const label c : frames_->cells())
-        {
-            if (!held.test(c)) cells.append(c);
-        }
-    }
+    cells = heldCells_;
     values.setSize(cells.size());
     values = Zero;
     forAll(cells, i)
@@ -619,7 +619,6 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
     const pointField& membranePositions
 )
 {
-
     // Incremental (and with the relaxation) the fluid points carry their
     // history from step to step: the current mesh moves by what the
     // smoothing, on that mesh, makes of the membrane's move (its placement
@@ -653,7 +652,7 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
         const pointField& current = mesh_.points();
         forAll(xNew, pointi)
         {
-            // the membrane's, the ring's and pinned points are where the placement put them
+            // the membrane's, the ring's, the frames' and pinned points are where the placement put them
             if (prescribedPoint(pointi) || onFixed_.test(pointi))
             {
                 continue;

@@ -118,7 +118,7 @@ protected:
     //- Far-field points (reference x outside farField_, off the wall and
     //  the axis) and their reference fraction of the wall's radius: the
     //  columns' rows are put back on R(x) at that fraction after every
-    //  placement (farFieldRows)
+    //  placement (farFieldRadius)
     bitSet inFarField_;
     scalarField radialFraction0_;
 
@@ -171,6 +171,10 @@ protected:
     //  segments' frames (meshMotion.cytosolPlacement frames; empty: the
     //  smoothing places it)
     autoPtr<cytosolFrames> frames_;
+
+    //- The cells the smoothing holds at their points' prescribed mean
+    //  displacement: the membrane's, the ring's and the frames' cytosol
+    labelList heldCells_;
 
     //- Whether a point is placed with the membrane, not by the smoothing:
     //  the membrane's own, the attached ring's and the cytosol's frames'
@@ -225,8 +229,7 @@ protected:
     //  farFieldSoftening/(R_max^2 + h^2) in the far field
     tmp<volScalarField> referenceDiffusivity() const;
 
-    //- The membrane cells (and the attached ring's) and the displacement
-    //  they are held at: the mean over each cell's points of (prescribed
+    //- The held cells (heldCells_) and the displacement they are held at: the mean over each cell's points of (prescribed
     //  position - initial point) - offset
     void heldMembraneCells
     (
