@@ -114,6 +114,27 @@ def test_relaxation_straightens_the_bad_faces_and_moves_only_fluid_points(tmp_pa
     assert front.shape == back.shape and np.array_equal(front, back)
 
 
+#: The gradient the optimiser follows is the penalty's, differentiated by hand; central differences
+#: with a step of 1e-4 of the smallest cell's size err by O(step^2) on the smooth terms and O(step)
+#: where a term just switches on, which puts them within ~1e-6 of the largest component (measured
+#: 4.5e-7 to 6.8e-7 on capillary-1's camera window); a wrong derivative of any one term is off by
+#: its own size, orders above that
+GRADIENT_CHECK = 1e-5
+
+
+def test_relaxation_follows_the_penalty_s_own_gradient(tmp_path):
+    import re
+
+    _jittered_case(tmp_path, 0.35)
+    control = tmp_path / "system" / "controlDict"
+    control.write_text(control.read_text() + "DebugSwitches { orthogonalRelaxation 2; }\n")
+    _quality(tmp_path, "-relax", str(ABOVE_DEG))
+    log = (tmp_path / "log.foamrbcMeshQuality").read_text()
+    checks = [float(x) for x in re.findall(r"gradient against central differences: (\S+) of", log)]
+    assert checks, "the debug switch must print the gradient check"
+    assert max(checks) < GRADIENT_CHECK
+
+
 def _meridian_cells_and_edges(mesh):
     """Each cell's meridian area and the lengths of its front face's edges."""
     from foamrbc.post.case_mesh import front_faces, meridian_coordinates

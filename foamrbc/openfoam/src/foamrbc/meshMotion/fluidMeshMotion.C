@@ -8,6 +8,7 @@
 #include "wallFvPatch.H"
 #include "SortableList.H"
 #include "IOdictionary.H"
+#include "profiling.H"
 
 namespace Foam
 {
@@ -632,6 +633,7 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
     pointField previousPlacement;
     if (carry)
     {
+        addProfiling(previous, "rbcFoam::moveMesh.fluidMesh.previousPlacement");
         previousPlacement = smooth(mesh_.points(), translation(mesh_.points()));
     }
 
@@ -680,7 +682,10 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
             xNew[pointi] = onWedge(pointi, x, max(r, 0));
         }
     }
-    relaxation_->relax(xNew);
+    {
+        addProfiling(relax, "rbcFoam::moveMesh.fluidMesh.relaxation");
+        relaxation_->relax(xNew);
+    }
     carriesRelaxation_ = true;
     return tnew;
 }

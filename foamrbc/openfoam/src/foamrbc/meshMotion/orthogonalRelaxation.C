@@ -305,6 +305,146 @@ Foam::scalar Foam::orthogonalRelaxation::penalty
 }
 
 
+void Foam::orthogonalRelaxation::addFaceGradient
+(
+    const UList<vector2D>& X,
+    const UList<vector2D>& C,
+    label facei,
+    UList<vector2D>& gX,
+    UList<vector2D>& gC
+) const
+{
+    // facePenalty's terms as functions of the face's normal n (its edge e
+    // turned by -90 deg), the centres' join d and the face centre's offset m
+    // from the owner's centre; derivatives by n, d and m first
+    const label ia = faceNodes_[facei][0], ib = faceNodes_[facei][1];
+    const label co = owner_[facei], cn = neighbour_[facei];
+    const vector2D& a = X[ia];
+    const vector2D& b = X[ib];
+    const vector2D e(b - a);
+    const vector2D n(e.y(), -e.x());
+    const vector2D d(C[cn] - C[co]);
+    const vector2D m(0.5*(a + b) - C[co]);
+    const scalar N = mag(n), D = mag(d);
+    vector2D gn(Zero), gd(Zero), gm(Zero);
+
+    // orthogonality: cos = (d.n)/(D N)
+    const scalar cosf = (d & n)/(D*N + VSMALL);
+    const scalar open = cosAbove_ - cosf;
+    if (open > 0 && D > 0 && N > 0)
+    {
+        const scalar g = -2*open;
+        gd += g*(n/(D*N) - cosf*d/sqr(D));
+        gn += g*(d/(D*N) - cosf*n/sqr(N));
+    }
+
+    // skewness |v|/D, v = m - t d, t = (n.m)/(n.d): the face centre's
+    // distance from where the centres' join crosses the face
+    const scalar Q = (n & d) + VSMALL;
+    const scalar t = (n & m)/Q;
+    const vector2D v(m - t*d);
+    const scalar V = mag(v);
+    const scalar skew = V/(D + VSMALL);
+    if (skew > skewAbove && D > 0)
+    {
+        const scalar g = 2*skewWeight*(skew - skewAbove)/D;
+        const vector2D u(v/V);
+        const scalar ud = u & d;
+        // dV = u.dm - t u.dd - (u.d) dt,  dt = (n.dm + (m - t d).dn - t n.dd)/Q
+        gm += g*(u - ud*n/Q);
+        gd += g*(-t*u + ud*t*n/Q - skew*d/D);
+        gn += g*(-ud*(m - t*d)/Q);
+    }
+
+    // shortness: 0.25 - N/L0 (|n| = |e|)
+    const scalar shortness = shortBelow - N/faceLength0_[facei];
+    if (shortness > 0 && N > 0)
+    {
+        gn += -2*shortness*n/(N*faceLength0_[facei]);
+    }
+
+    // n = (e.y, -e.x), e = b - a; d = C[cn] - C[co]; m = (a + b)/2 - C[co]
+    const vector2D ge(-gn.y(), gn.x());
+    gX[ia] += 0.5*gm - ge;
+    gX[ib] += 0.5*gm + ge;
+    gC[cn] += gd;
+    gC[co] -= gd + gm;
+}
+
+
+void Foam::orthogonalRelaxation::addCellGradient
+(
+    const UList<vector2D>& X,
+    label celli,
+    UList<vector2D>& gX
+) const
+{
+    const scalar small = smallBelow - cellSign_[celli]*signedArea(X, celli)/cellArea0_[celli];
+    if (small <= 0) return;
+    // the signed area's derivative by node i: (y_next - y_prev, x_prev - x_next)/2
+    const scalar g = -2*small*cellSign_[celli]/cellArea0_[celli];
+    const labelList& nodes = cellNodes_[celli];
+    forAll(nodes, i)
+    {
+        const vector2D& next = X[nodes[nodes.fcIndex(i)]];
+        const vector2D& prev = X[nodes[nodes.rcIndex(i)]];
+        gX[nodes[i]] += 0.5*g*vector2D(next.y() - prev.y(), prev.x() - next.x());
+    }
+}
+
+
+void Foam::orthogonalRelaxation::addCentroidGradient
+(
+    const UList<vector2D>& X,
+    label celli,
+    const vector2D& gC,
+    UList<vector2D>& gX
+) const
+{
+    // centroid() as (Ixr/(4 Ir), Irr/(2 Ir)), each moment a sum over the
+    // polygon's edges (p, q) of w = p.x q.y - q.x p.y times a polynomial
+    const labelList& nodes = cellNodes_[celli];
+    scalar Ir = 0, Ixr = 0, Irr = 0;
+    forAll(nodes, i)
+    {
+        const vector2D& p = X[nodes[i]];
+        const vector2D& q = X[nodes[nodes.fcIndex(i)]];
+        const scalar w = p.x()*q.y() - q.x()*p.y();
+        Ir += w*(p.y() + q.y());
+        Ixr += w*(p.x()*(2*p.y() + q.y()) + q.x()*(p.y() + 2*q.y()));
+        Irr += w*(sqr(p.y()) + p.y()*q.y() + sqr(q.y()));
+    }
+    const scalar cx = Ixr/(4*Ir), cy = Irr/(2*Ir);
+    // dcx = (dIxr - 4 cx dIr)/(4 Ir), dcy = (dIrr - 2 cy dIr)/(2 Ir): each
+    // moment's change weighted once
+    const scalar wr = -(gC.x()*cx/Ir + gC.y()*cy/Ir);
+    const scalar wxr = gC.x()/(4*Ir);
+    const scalar wrr = gC.y()/(2*Ir);
+    forAll(nodes, i)
+    {
+        const label ip = nodes[i], iq = nodes[nodes.fcIndex(i)];
+        const vector2D& p = X[ip];
+        const vector2D& q = X[iq];
+        const scalar w = p.x()*q.y() - q.x()*p.y();
+        const vector2D dwp(q.y(), -q.x()), dwq(-p.y(), p.x());
+        // Ir: w (p.y + q.y)
+        const scalar sr = p.y() + q.y();
+        vector2D gp(wr*(sr*dwp + vector2D(0, w)));
+        vector2D gq(wr*(sr*dwq + vector2D(0, w)));
+        // Ixr: w g, g = p.x (2 p.y + q.y) + q.x (p.y + 2 q.y)
+        const scalar sxr = p.x()*(2*p.y() + q.y()) + q.x()*(p.y() + 2*q.y());
+        gp += wxr*(sxr*dwp + w*vector2D(2*p.y() + q.y(), 2*p.x() + q.x()));
+        gq += wxr*(sxr*dwq + w*vector2D(p.y() + 2*q.y(), p.x() + 2*q.x()));
+        // Irr: w h, h = p.y^2 + p.y q.y + q.y^2
+        const scalar srr = sqr(p.y()) + p.y()*q.y() + sqr(q.y());
+        gp += wrr*(srr*dwp + w*vector2D(0, 2*p.y() + q.y()));
+        gq += wrr*(srr*dwq + w*vector2D(0, p.y() + 2*q.y()));
+        gX[ip] += gp;
+        gX[iq] += gq;
+    }
+}
+
+
 Foam::label Foam::orthogonalRelaxation::relax(pointField& points) const
 {
     if (!active()) return 0;
@@ -390,10 +530,32 @@ Foam::label Foam::orthogonalRelaxation::relax(pointField& points) const
         }
         return true;
     };
-    // the gradient by central differences of each node's own penalty (the
-    // only faces its move changes)
-    const scalar delta = 1e-4*length;
+    // the gradient: every face's and cell's term differentiated, the
+    // centres' derivatives carried on to their nodes (a centre outside the
+    // region moves with no unknown)
+    List<vector2D> gX(front_.size(), Zero), gC(cellNodes_.size(), Zero);
     auto gradient = [&](scalarField& g)
+    {
+        for (const label f : faces) addFaceGradient(X, C, f, gX, gC);
+        for (const label c : region)
+        {
+            addCellGradient(X, c, gX);
+            addCentroidGradient(X, c, gC[c], gX);
+        }
+        g.setSize(nDof);
+        forAll(g, k) g[k] = gX[dofNode[k]][dofDir[k]];
+        // back to zero where written: the region is small against the mesh
+        for (const label f : faces)
+        {
+            gX[faceNodes_[f][0]] = gX[faceNodes_[f][1]] = Zero;
+            gC[owner_[f]] = gC[neighbour_[f]] = Zero;
+        }
+        for (const label c : region) for (const label n : cellNodes_[c]) gX[n] = Zero;
+    };
+    // the same by central differences of each node's own penalty (the
+    // only faces its move changes), to check the gradient (debug 2)
+    const scalar delta = 1e-4*length;
+    auto differences = [&](scalarField& g)
     {
         g.setSize(nDof);
         forAll(g, k)
@@ -416,6 +578,14 @@ Foam::label Foam::orthogonalRelaxation::relax(pointField& points) const
     scalarField x, g, xTry, gTry;
     get(x);
     gradient(g);
+    if (debug > 1)
+    {
+        scalarField gd;
+        differences(gd);
+        Info<< "orthogonalRelaxation: gradient against central differences: "
+            << gMax(mag(g - gd))/max(gMax(mag(gd)), VSMALL) << " of the largest component ("
+            << nDof << " unknowns)" << endl;
+    }
     scalar F = total();
     const scalar F0 = F;
     std::vector<scalarField> S, Y;

@@ -15,8 +15,10 @@ Description
 
     (theta_f the angle between face f's normal and the line joining its
     cells' centres, L_f its length and A_c a cell's area in the meridian
-    plane, 0 the reference mesh's), by limited-memory BFGS, each point's
-    gradient by central differences of the faces and cells its move changes. The penalty is zero
+    plane, 0 the reference mesh's), by limited-memory BFGS on the
+    penalty's exact gradient (its terms differentiated by hand; with the
+    debug switch at 2 checked against central differences at each
+    relaxation's start). The penalty is zero
     below the threshold, so a mesh that is good enough is left as the
     smoothing made it. A red cell's cytosol squeezed into a narrowing is
     stretched x3 along the capillary and sheared; the smoothing spreads the
@@ -125,6 +127,37 @@ class orthogonalRelaxation
             const UList<vector2D>& X,
             const UList<vector2D>& C,
             label nodei
+        ) const;
+
+    // The penalty's gradient: each term's derivative by the chain rule,
+    // added into the nodes' (gX) and the cell centres' (gC) gradients
+
+        //- Face facei's penalty's derivative by its nodes and cell centres
+        void addFaceGradient
+        (
+            const UList<vector2D>& X,
+            const UList<vector2D>& C,
+            label facei,
+            UList<vector2D>& gX,
+            UList<vector2D>& gC
+        ) const;
+
+        //- Cell celli's own penalty's derivative by its nodes
+        void addCellGradient
+        (
+            const UList<vector2D>& X,
+            label celli,
+            UList<vector2D>& gX
+        ) const;
+
+        //- Carry gC[celli] (the derivative by the cell's centroid) on to
+        //  its nodes
+        void addCentroidGradient
+        (
+            const UList<vector2D>& X,
+            label celli,
+            const vector2D& gC,
+            UList<vector2D>& gX
         ) const;
 
 public:
