@@ -20,3 +20,17 @@ cells:
   mean_position_um: -650
 time:
   end_s: 2.5
+mesh:
+  # the ring of fluid cells around the membrane moves with it and the fluid points move by the
+  # smoothing's change over each move (as bottleneck-camera's); the cytosol is placed by the
+  # membrane's frames; faces above 30 deg are relaxed: 3 remeshes over the transit, none before the
+  # first constriction, against 4 with the plain motion, L/D within -1.4 ... +0.3 % of its sections
+  # at 1.13-1.20x its rbcFoam time (docs/decisions/mesh-motion.md)
+  attached_layer: true
+  smoothing: incremental
+  cytosol_placement: frames
+  relax_above_deg: 30
+quality:
+  # the settled remesh is there for the bias a sheared ring puts on the shape; with the ring
+  # attached there is none to remove
+  remesh_settled_above_deg: 0

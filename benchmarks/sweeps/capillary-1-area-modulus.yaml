@@ -6,5 +6,13 @@ description: |
   time stepping affords; the question is whether the transit's L/D, U_cell/U_mean and excess
   resistance have converged in K once the area is kept within 1 %. docs/validation/area-keeping.md.
 base: capillary-1
+set:
+  # the motion this sweep's tables were computed with, not capillary-1's own (the ring, the
+  # frames and the relaxation, docs/decisions/mesh-motion.md)
+  mesh.attached_layer: false
+  mesh.smoothing: total
+  mesh.cytosol_placement: smoothing
+  mesh.relax_above_deg: 0
+  quality.remesh_settled_above_deg: 10
 vary:
   membrane.area_modulus_Pa: [0.0, 1695.0, 5650.0]

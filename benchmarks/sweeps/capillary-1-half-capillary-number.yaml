@@ -6,6 +6,14 @@ description: |
   cases/sweeps/straight-ld-sensitivity.yaml), in half the simulated time. The question: do the
   seed's three L/D figures (0.55 / 1.0 / 1.75 in 8.5 / 6.5 / 5.5 um) follow from it?
 base: capillary-1
+set:
+  # the motion this sweep's tables were computed with, not capillary-1's own (the ring, the
+  # frames and the relaxation, docs/decisions/mesh-motion.md)
+  mesh.attached_layer: false
+  mesh.smoothing: total
+  mesh.cytosol_placement: smoothing
+  mesh.relax_above_deg: 0
+  quality.remesh_settled_above_deg: 10
 vary:
   zip:
     membrane.shear_modulus_Pa: [113.0]

@@ -6,6 +6,13 @@ description: |
   each case are measured against the finest (0.35 um, 0.5 ms) by benchmarks/capillary_work_precision.py.
 base: capillary-1
 set:
+  # the motion this sweep's tables were computed with, not capillary-1's own (the ring, the
+  # frames and the relaxation, docs/decisions/mesh-motion.md)
+  mesh.attached_layer: false
+  mesh.smoothing: total
+  mesh.cytosol_placement: smoothing
+  mesh.relax_above_deg: 0
+  quality.remesh_settled_above_deg: 10
   capillary.start_um: -100
   capillary.end_um: 130
   cells.mean_position_um: -70

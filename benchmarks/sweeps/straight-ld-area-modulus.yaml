@@ -8,6 +8,13 @@ description: |
   docs/validation/area-keeping.md.
 base: capillary-1
 set:
+  # the motion this sweep's tables were computed with, not capillary-1's own (the ring, the
+  # frames and the relaxation, docs/decisions/mesh-motion.md)
+  mesh.attached_layer: false
+  mesh.smoothing: total
+  mesh.cytosol_placement: smoothing
+  mesh.relax_above_deg: 0
+  quality.remesh_settled_above_deg: 10
   capillary.profile: constant
   capillary.radius_um: 4.25
   capillary.start_um: -700

@@ -6,6 +6,13 @@ description: |
   resistance; the transits' 0.7 um mesh.
 base: capillary-1
 set:
+  # the motion this sweep's tables were computed with, not capillary-1's own (the ring, the
+  # frames and the relaxation, docs/decisions/mesh-motion.md)
+  mesh.attached_layer: false
+  mesh.smoothing: total
+  mesh.cytosol_placement: smoothing
+  mesh.relax_above_deg: 0
+  quality.remesh_settled_above_deg: 10
   mesh.size_um: 0.7
   time.write_interval_s: 0.02
 vary:

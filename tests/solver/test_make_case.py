@@ -48,8 +48,12 @@ def test_run_on_a_scene_without_its_solver_says_what_is_missing(tmp_path, capsys
     assert main(["make-case", "capillary-1", "-o", str(case)]) == 0
     assert main(["make-case", "capillary-1", "-o", str(case)]) == 1, "an existing case is not overwritten"
     assert "--force" in capsys.readouterr().err
-    # the settled-shape remesh: the scene's margin in a flow-only scene, off with species
-    assert "remeshSettledAbove  10.0;" in (case / "system" / "fvSolution").read_text()
+    # the settled-shape remesh: the default margin in a flow-only scene, the scene's own where it
+    # sets one (capillary-1's attached ring needs none), off with species
+    assert "remeshSettledAbove  0.0;" in (case / "system" / "fvSolution").read_text()
+    three = tmp_path / "c3"
+    assert main(["make-case", "capillary-3", "-o", str(three)]) == 0
+    assert "remeshSettledAbove  10.0;" in (three / "system" / "fvSolution").read_text()
     # an oxygen scene's case carries the species dictionaries rbcFoam reads
     oxygen = tmp_path / "o2"
     assert main(["make-case", "oxygen-6.5", "-o", str(oxygen)]) == 0

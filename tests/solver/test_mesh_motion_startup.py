@@ -43,6 +43,10 @@ def test_the_start_up_does_not_fold_the_mesh_and_the_settled_shape_gets_a_fresh_
     build(progress=lambda *_: None)
     raw = load_scene("capillary-1")
     base_dir = raw.pop("_base_dir", None)
+    # the default motion (smoothing of the total displacement, no ring, no relaxation, the settled
+    # remesh on), not the scene's own
+    raw.pop("mesh", None)
+    raw.pop("quality", None)
     raw["time"].update({"end_s": END_S, "write_interval_s": END_S})
     scene = resolve(raw, base_dir=base_dir)
     margin = scene["quality"]["remesh_settled_above_deg"]
@@ -187,8 +191,8 @@ def test_the_attached_ring_moves_with_the_membrane_and_the_settled_shape_needs_n
     build(progress=lambda *_: None)
     raw = load_scene("capillary-1")
     base_dir = raw.pop("_base_dir", None)
-    raw["mesh"] = {**raw.get("mesh", {}), "attached_layer": True, "smoothing": "incremental"}
-    raw["quality"] = {**raw.get("quality", {}), "remesh_settled_above_deg": 0}
+    raw["mesh"] = {"attached_layer": True, "smoothing": "incremental"}  # the ring alone
+    raw["quality"] = {"remesh_settled_above_deg": 0}
     raw["time"].update({"end_s": AT_REST_S, "write_interval_s": SETTLED_S / 3})
     scene = resolve(raw, base_dir=base_dir)
     case = tmp_path / "ring"

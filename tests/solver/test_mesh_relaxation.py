@@ -198,8 +198,9 @@ def _start_up(tmp_path, name, **mesh):
     raw = load_scene("capillary-1")
     base_dir = raw.pop("_base_dir", None)
     raw["time"].update({"end_s": START_UP_S, "write_interval_s": START_UP_S})
-    raw.setdefault("mesh", {}).update(mesh)
-    raw.setdefault("quality", {}).update({"remesh": False})
+    # the default motion (no ring, no relaxation) with mesh's keys, not the scene's own
+    raw["mesh"] = dict(mesh)
+    raw["quality"] = {"remesh": False}
     case = tmp_path / name
     make_case(resolve(raw, base_dir=base_dir), case, progress=lambda *_: None)
     assert cli(["run", str(case)]) == 0
