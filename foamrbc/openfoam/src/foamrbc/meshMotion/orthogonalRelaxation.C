@@ -218,8 +218,25 @@ Foam::vector2D Foam::orthogonalRelaxation::centroid
 {
     // the centroid of the cell's volume of revolution, not of its meridian
     // polygon: (int x r dA, int r^2 dA)/int r dA, exact for a polygon
+    scalar Ir, Ixr, Irr;
+    moments(X, celli, Ir, Ixr, Irr);
+    return vector2D(Ixr/(4*Ir), Irr/(2*Ir));
+}
+
+
+void Foam::orthogonalRelaxation::moments
+(
+    const UList<vector2D>& X,
+    label celli,
+    scalar& Ir,
+    scalar& Ixr,
+    scalar& Irr
+) const
+{
+    // each a sum over the polygon's edges (p, q) of w = p.x q.y - q.x p.y
+    // times a polynomial: 6, 24 and 12 times int r dA, int x r dA, int r^2 dA
     const labelList& nodes = cellNodes_[celli];
-    scalar Ir = 0, Ixr = 0, Irr = 0;
+    Ir = Ixr = Irr = 0;
     forAll(nodes, i)
     {
         const vector2D& p = X[nodes[i]];
@@ -229,7 +246,6 @@ Foam::vector2D Foam::orthogonalRelaxation::centroid
         Ixr += w*(p.x()*(2*p.y() + q.y()) + q.x()*(p.y() + 2*q.y()));
         Irr += w*(sqr(p.y()) + p.y()*q.y() + sqr(q.y()));
     }
-    return vector2D(Ixr/(4*Ir), Irr/(2*Ir));
 }
 
 
@@ -401,19 +417,10 @@ void Foam::orthogonalRelaxation::addCentroidGradient
     UList<vector2D>& gX
 ) const
 {
-    // centroid() as (Ixr/(4 Ir), Irr/(2 Ir)), each moment a sum over the
-    // polygon's edges (p, q) of w = p.x q.y - q.x p.y times a polynomial
+    // centroid() as (Ixr/(4 Ir), Irr/(2 Ir)), differentiated edge by edge
     const labelList& nodes = cellNodes_[celli];
-    scalar Ir = 0, Ixr = 0, Irr = 0;
-    forAll(nodes, i)
-    {
-        const vector2D& p = X[nodes[i]];
-        const vector2D& q = X[nodes[nodes.fcIndex(i)]];
-        const scalar w = p.x()*q.y() - q.x()*p.y();
-        Ir += w*(p.y() + q.y());
-        Ixr += w*(p.x()*(2*p.y() + q.y()) + q.x()*(p.y() + 2*q.y()));
-        Irr += w*(sqr(p.y()) + p.y()*q.y() + sqr(q.y()));
-    }
+    scalar Ir, Ixr, Irr;
+    moments(X, celli, Ir, Ixr, Irr);
     const scalar cx = Ixr/(4*Ir), cy = Irr/(2*Ir);
     // dcx = (dIxr - 4 cx dIr)/(4 Ir), dcy = (dIrr - 2 cy dIr)/(2 Ir): each
     // moment's change weighted once

@@ -107,6 +107,15 @@ class orthogonalRelaxation
 
     // Geometry in meridian coordinates
 
+        //- A cell's moments of its volume of revolution (to constant factors)
+        void moments
+        (
+            const UList<vector2D>& X,
+            label celli,
+            scalar& Ir,
+            scalar& Ixr,
+            scalar& Irr
+        ) const;
         vector2D centroid(const UList<vector2D>& X, label celli) const;
         scalar signedArea(const UList<vector2D>& X, label celli) const;
         scalar faceCos
