@@ -6,7 +6,9 @@ Reads two finished (or stopped) cases' ``steps.csv`` and prints
   * over the ALE run's steps while its mesh quality was within the scene's limits (it stops at
     the first step past them), the largest differences of the two runs' cell position
     and aspect ratio L/D, the camera's interpolated linearly in time onto the ALE's step times:
-    relative to the distance travelled and to L/D, against the issue's 2 %;
+    relative to the distance travelled and to L/D, against the issue's 2 %; and L/D at the same
+    position of the cell (the camera's interpolated onto the ALE's positions), which a lag in
+    time does not enter;
   * mesh quality at matching positions: the camera's largest non-orthogonality over the ALE
     run's span and the ALE's at its end; the mean non-orthogonality of both against position,
     and the seed's own measure, the mean COMSOL 3.3a element quality (mean_element_quality:
@@ -66,6 +68,9 @@ def compare(camera: dict[str, np.ndarray], ale: dict[str, np.ndarray], x0: float
     x_cam = np.interp(t, camera["time_s"], camera["centroid_x_m_0"])
     ld_cam = np.interp(t, camera["time_s"], camera["aspect_ratio_0"])
     x_ale, ld_ale = ale["centroid_x_m_0"][covered], ale["aspect_ratio_0"][covered]
+    # the same comparison at the same position: where L/D rises steeply with x (the throat's
+    # entrance) a lag of the one run behind the other is a difference of L/D in time, not of shape
+    ld_cam_at_x = np.interp(x_ale, camera["centroid_x_m_0"], camera["aspect_ratio_0"])
     travelled = np.maximum(x_ale - x0, 1e-3 * UM)
     # the first steps' travel is sub-micron: relative position differences there are noise, so the
     # displacement comparison starts once the cell has moved 1 um
@@ -76,6 +81,7 @@ def compare(camera: dict[str, np.ndarray], ale: dict[str, np.ndarray], x0: float
         "displacement": float(np.max(np.abs(x_cam - x_ale)[moved] / travelled[moved])) if moved.any() else float("nan"),
         "position_um": float(np.max(np.abs(x_cam - x_ale)) / UM),
         "aspect_ratio": float(np.max(np.abs(ld_cam - ld_ale) / ld_ale)),
+        "aspect_ratio_at_position": float(np.max(np.abs(ld_cam_at_x - ld_ale) / ld_ale)),
         "ld_end": (float(ld_cam[-1]), float(ld_ale[-1])),
     }
 
@@ -100,7 +106,8 @@ def main() -> None:
     print(f"  position: max |x_camera - x_ALE| {d['position_um']:.3f} um, "
           f"{100 * d['displacement']:.2f} % of the distance travelled (once > 1 um)")
     print(f"  L/D: max relative difference {100 * d['aspect_ratio']:.2f} %; at the end {d['ld_end'][0]:.4f} "
-          f"(camera) vs {d['ld_end'][1]:.4f} (ALE)")
+          f"(camera) vs {d['ld_end'][1]:.4f} (ALE); at the same position of the cell "
+          f"{100 * d['aspect_ratio_at_position']:.2f} %")
     span = camera["time_s"] <= d["until_s"]
     print(f"  camera's max non-orthogonality over that time {camera['max_non_orthogonality_deg'][span].max():.1f} deg "
           f"(remeshed when above its limit)")
