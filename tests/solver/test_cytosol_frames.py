@@ -115,13 +115,12 @@ def test_the_cytosol_is_where_its_membranes_frames_put_it(tmp_path):
 RELAX_DEG = 20.0
 
 
-def test_the_relaxation_moves_the_frames_cytosol_and_straightens_it(tmp_path):
-    """With mesh.relax_above_deg the frames' cytosol points are relaxed too (from where the frames
-    put them, carried from step to step like the plasma's): the written cytosol is no longer the
-    rule's, and its faces are straighter than the frames alone leave them. (Its worst face, between
-    two membrane points that no placement of the interior moves, is not.)"""
+def test_the_relaxation_straightens_the_plasma_and_leaves_the_frames_cytosol_alone(tmp_path):
+    """With mesh.relax_above_deg the plasma's faces are straightened, the cytosol's points are not
+    moved: relaxed, the cytosol biased L/D low against fresh meshes at a narrowing's entrance (-3 to
+    -4 %, docs/decisions/mesh-motion.md). At every written time the cytosol is the frames' rule's."""
     build(progress=lambda *_: None)
-    mean, moved = {}, None
+    mean = {}
     for relax in (0.0, RELAX_DEG):
         raw = load_scene("smoke")
         base_dir = raw.pop("_base_dir", None)
@@ -138,12 +137,11 @@ def test_the_relaxation_moves_the_frames_cytosol_and_straightens_it(tmp_path):
         assert time > 0
         out = case / "quality.json"
         run_program("foamrbcMeshQuality", case, ["-time", time_dir.name, "-output", str(out)])
-        mean[relax] = json.loads(out.read_text())["regions"]["cytosol_0"]["mean_non_orthogonality_deg"]
-        if relax:
-            current = read_points(time_dir / "polyMesh" / "points")
-            placed = _frames_rule(read_polymesh(case / "constant" / "polyMesh"), current)
-            m = _meridian(current)
-            moved = max(np.linalg.norm(m[p] - x) for p, x in placed.items())
-    assert moved > 1e-9  # metres: the relaxation moved cytosol points off the rule's places
-    # measured: the cytosol's mean face 20.85 -> 16.39 deg, its points moved up to 0.16 um
-    assert mean[RELAX_DEG] < mean[0.0] - 2
+        mean[relax] = json.loads(out.read_text())["regions"]["plasma"]["mean_non_orthogonality_deg"]
+        current = read_points(time_dir / "polyMesh" / "points")
+        placed = _frames_rule(read_polymesh(case / "constant" / "polyMesh"), current)
+        m = _meridian(current)
+        # written to 15 significant digits (~1e-20 m here): 1e-15 m is round-off
+        assert max(np.linalg.norm(m[p] - x) for p, x in placed.items()) < 1e-15, relax
+    # measured: the plasma's mean face 9.34 -> 8.41 deg
+    assert mean[RELAX_DEG] < mean[0.0] - 0.5

@@ -190,6 +190,8 @@ RELAXED_MARGIN_DEG = 3.0
 
 
 def _start_up(tmp_path, name, **mesh):
+    """capillary-1's start-up with the default motion and mesh's keys: its steps, and the plasma's
+    worst face at the end (foamrbcMeshQuality per zone; steps.csv holds the whole mesh's)."""
     from foamrbc.case import make_case
     from foamrbc.case.rbc_case import RbcCase
     from foamrbc.cli import main as cli
@@ -204,21 +206,28 @@ def _start_up(tmp_path, name, **mesh):
     case = tmp_path / name
     make_case(resolve(raw, base_dir=base_dir), case, progress=lambda *_: None)
     assert cli(["run", str(case)]) == 0
-    return RbcCase(case).steps()
+    rbc = RbcCase(case)
+    end = rbc.latest_time()
+    out = case / "quality.json"
+    run_program("foamrbcMeshQuality", case, ["-time", end.name, "-output", str(out)])
+    plasma = json.loads(out.read_text())["regions"]["plasma"]["max_non_orthogonality_deg"]
+    return rbc.steps(), plasma
 
 
-def test_a_relaxed_start_up_keeps_its_worst_face_at_the_threshold_and_the_same_shape(tmp_path):
+def test_a_relaxed_start_up_keeps_its_plasma_s_worst_face_at_the_threshold_and_the_same_shape(tmp_path):
+    # the relaxation moves the plasma's points only (relaxed, the cytosol biased L/D by -3 to -4 %
+    # against fresh meshes at a narrowing's entrance, docs/decisions/mesh-motion.md): the plasma's
+    # worst face is held at the threshold (measured 45.03 deg against the plain motion's 60.43),
+    # the cytosol's is the plain motion's (63.7 deg)
     build(progress=lambda *_: None)
-    plain = _start_up(tmp_path, "plain")
-    relaxed = _start_up(tmp_path, "relaxed", relax_above_deg=ABOVE_DEG)
-    worst_plain = max(r["max_non_orthogonality_deg"] for r in plain)
-    worst_relaxed = max(r["max_non_orthogonality_deg"] for r in relaxed)
-    assert worst_plain > ABOVE_DEG + 10, "the start-up must wear the plain mesh for the test to mean anything"
-    assert worst_relaxed <= ABOVE_DEG + RELAXED_MARGIN_DEG
+    plain, plasma_plain = _start_up(tmp_path, "plain")
+    relaxed, plasma_relaxed = _start_up(tmp_path, "relaxed", relax_above_deg=ABOVE_DEG)
+    assert plasma_plain > ABOVE_DEG + 10, "the start-up must wear the plain mesh for the test to mean anything"
+    assert plasma_relaxed <= ABOVE_DEG + RELAXED_MARGIN_DEG
     # the relaxation moves fluid points only: the cell's shape and speed at the end of the
     # start-up are the plain run's to within what the mesh can change (the plain mesh is worn to
     # ~60 degrees there, and a worn mesh biases L/D by up to 3.5 %, docs/decisions/mesh-motion.md;
-    # measured: L/D -0.64 %, U_cell -0.13 %)
+    # measured: L/D -0.88 %, U_cell -0.24 %)
     assert relaxed[-1]["time_s"] == pytest.approx(plain[-1]["time_s"], rel=1e-9)
     assert relaxed[-1]["aspect_ratio_0"] == pytest.approx(plain[-1]["aspect_ratio_0"], rel=0.015)
     assert relaxed[-1]["velocity_x_m_s_0"] == pytest.approx(plain[-1]["velocity_x_m_s_0"], rel=0.005)

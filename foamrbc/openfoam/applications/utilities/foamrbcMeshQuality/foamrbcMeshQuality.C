@@ -17,12 +17,14 @@ Description
     internal faces.  A face counts for the zone of its owner and of its
     neighbour.
 
-    With -relax ANGLE the fluid points are first moved as rbcFoam's
-    orthogonalRelaxation does (membraneProperties meshMotion
+    With -relax ANGLE the fluid points are first moved by rbcFoam's
+    orthogonalRelaxation (membraneProperties meshMotion
     relaxNonOrthogonalityAbove): the points of faces above ANGLE deg (or
     skewed beyond 1), other than those of the membrane_* zones' cells and of
     patches other than the wedges, and written back over the points read;
-    the figures are then the relaxed mesh's.
+    the figures are then the relaxed mesh's. This tests the optimiser on
+    every fluid point; rbcFoam itself gives it the plasma's points only
+    (not the cytosol's or the attached ring's).
 
 Usage
     foamrbcMeshQuality [-case DIR] [-time T] [-output FILE] [-relax ANGLE]

@@ -192,13 +192,23 @@ Foam::fluidMeshMotion::fluidMeshMotion
             frames_.reset(new cytosolFrames(mesh, solid, points0_, excluded));
         }
 
-        // the relaxation moves neither the membrane's points, the ring's
-        // nor the boundary's; the frames' cytosol points it does move (and
-        // newPoints carries its corrections from step to step)
+        // the relaxation moves the plasma's points only: not the membrane's,
+        // the ring's or the boundary's, and not the cytosol's. Relaxed, the
+        // cytosol biased L/D low against fresh meshes at the throat's
+        // entrance (-3.3 % in bottleneck-camera, -4 % in the standard ALE;
+        // plasma only: within 0.9 %), and at capillary-1's 5.5 um minimum
+        // (-4.5 %; plasma only: -1.6 %), docs/decisions/mesh-motion.md
         bitSet fixed(solid.isMembranePoint());
         fixed.resize(mesh.nPoints());
         fixed |= excluded;
         if (layer_) fixed.set(layer_->points());
+        for (label k = 0; k < solid.nRedCells(); ++k)
+        {
+            for (const label c : solid.cytosolCells(k))
+            {
+                fixed.set(mesh.cellPoints()[c]);
+            }
+        }
         const scalar above =
             motionDict
           ? motionDict->getOrDefault<scalar>("relaxNonOrthogonalityAbove", defaultRelaxAbove)
@@ -653,19 +663,10 @@ Foam::tmp<Foam::pointField> Foam::fluidMeshMotion::newPoints
         // the current one by micrometres from step to step
         const pointField& current = mesh_.points();
         // the membrane's, the ring's, the frames' and pinned points are where
-        // the placement put them; with the relaxation the frames' cytosol
-        // points (not the ring's, which it does not move) carry its
-        // corrections, moving by the frames' change over the move (placed
-        // afresh each step, the relaxation started from 15-130x the penalty
-        // and the standard ALE stopped 7-9 um sooner,
-        // docs/decisions/mesh-motion.md)
-        const bool carryFrames = frames_ && relaxation_->active();
+        // the placement put them
         forAll(xNew, pointi)
         {
-            const bool carriedFrame =
-                carryFrames && frames_->isPlaced(pointi)
-             && !(layer_ && layer_->isLayerPoint(pointi));
-            if ((prescribedPoint(pointi) && !carriedFrame) || onFixed_.test(pointi))
+            if (prescribedPoint(pointi) || onFixed_.test(pointi))
             {
                 continue;
             }

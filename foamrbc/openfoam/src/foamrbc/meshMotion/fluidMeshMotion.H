@@ -59,8 +59,10 @@ Description
     from the membrane's inner surface (cytosolFrames) and holds the
     cytosol's cells in the smoothing like the membrane's.
         meshMotion { relaxNonOrthogonalityAbove 45; }
-    (mesh.relax_above_deg; 0 or absent: off) straightens the faces above
-    that angle after the smoothing (orthogonalRelaxation). The fluid points
+    (mesh.relax_above_deg; 0 or absent: off) straightens the plasma's faces
+    above that angle after the smoothing (orthogonalRelaxation); the
+    cytosol's points it leaves where the motion put them (relaxed, they
+    biased L/D by -3 to -4 % at a narrowing's entrance). The fluid points
     then move incrementally, as with `smoothing incremental` (back onto
     their wall, end or axis), and carry its corrections: the relaxation
     starts from there.
