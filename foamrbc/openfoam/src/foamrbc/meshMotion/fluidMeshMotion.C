@@ -197,7 +197,7 @@ Foam::fluidMeshMotion::fluidMeshMotion
         // cytosol biased L/D low against fresh meshes at the throat's
         // entrance (-3.3 % in bottleneck-camera, -4 % in the standard ALE;
         // plasma only: within 0.9 %), and at capillary-1's 5.5 um minimum
-        // (-4.5 %; plasma only: -1.6 %), docs/decisions/mesh-motion.md
+        // (-4.5 %; plasma only: -1.6 to -2.1 %), docs/decisions/mesh-motion.md
         bitSet fixed(solid.isMembranePoint());
         fixed.resize(mesh.nPoints());
         fixed |= excluded;
