@@ -20,17 +20,19 @@ Description
     debug switch at 2 checked against central differences at each
     relaxation's start). The penalty is zero
     below the threshold, so a mesh that is good enough is left as the
-    smoothing made it. A red cell's cytosol squeezed into a narrowing is
-    stretched x3 along the capillary and sheared; the smoothing spreads the
-    shear by its weights, this step takes it out where it is worst
-    (docs/decisions/mesh-motion.md).
+    smoothing made it. Around a red cell squeezed into a narrowing the
+    plasma is sheared; the smoothing spreads the shear by its weights, this
+    step takes it out where it is worst (docs/decisions/mesh-motion.md).
+    Which points it may move is the caller's: rbcFoam's fluidMeshMotion
+    gives it the plasma's only (relaxed, the cytosol biased L/D).
 
     Works in meridian coordinates (x, r) on the nodes of one wedge patch,
     each with its partner on the other (the same point on the axis); cell
     centres are the centroids of the cells' volumes of revolution, which
-    give the mesh's own non-orthogonality to ~0.1 deg. Points that are not
-    movable (membrane, wall, inlet/outlet, processor and other patches)
-    stay; axis points move along the axis only. A trial step is taken only
+    give the mesh's own non-orthogonality to ~0.1 deg. The fixed points
+    given stay (rbcFoam's: the membrane's, the ring's, the cytosol's, the
+    wall's, the ends' and pinned patches'); axis points move along the axis
+    only. A trial step is taken only
     if it lowers the penalty (Armijo) and keeps every cell that was the
     right way round so. Deterministic: the same points in give the same
     points out.
